@@ -59,6 +59,7 @@ codes! {
     DuplicateSetting = "E0502": "setting or member given twice",
     MissingMember = "E0503": "required member missing",
     MisplacedMember = "E0504": "member not allowed in this kind of behavior",
+    ConflictingOutput = "E0505": "rulesets sharing an output disagree on how it is defuzzified",
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]

@@ -6,8 +6,11 @@
 
 pub mod check;
 pub mod diagnostic;
+pub mod engine;
 pub mod math;
+pub mod membership;
 pub mod operators;
+pub mod plan;
 pub mod render;
 pub mod source;
 pub mod stdlib;

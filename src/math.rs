@@ -4,8 +4,11 @@
 //! context (only `x` in a function term, only state and priorities in a sensor, nothing in a
 //! constant). Evaluation takes the leaf values from the caller and never allocates.
 
+use serde::{Deserialize, Serialize};
+
 /// A value an expression reads from outside.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Leaf {
     /// The argument `x` of a `function(…)` term.
     X,
@@ -15,7 +18,8 @@ pub enum Leaf {
     Priority(u32),
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MathFn {
     Abs,
     Sqrt,
@@ -85,7 +89,8 @@ impl MathFn {
     ];
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum BinOp {
     Add,
     Sub,
@@ -95,7 +100,8 @@ pub enum BinOp {
     Pow,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MathExpr {
     Const(f64),
     Leaf(Leaf),

@@ -22,6 +22,7 @@ use crate::math::{Leaf, MathExpr, MathFn};
 use crate::operators::{Defuzzifier, Modulation, SNorm, TNorm};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast;
+use model::DEFAULT_RESOLUTION;
 
 /// The result of checking: all sources, every diagnostic (sorted), and the model when clean.
 pub struct Checked {
@@ -414,7 +415,7 @@ impl<'d> Checker<'d> {
                     );
                     return None;
                 };
-                Shape::Function(self.lower(e, ExprCtx::Function, None)?)
+                Shape::Function { expr: self.lower(e, ExprCtx::Function, None)? }
             }
             "points" => {
                 let mut pts = Vec::new();
@@ -1642,6 +1643,9 @@ impl<'d> Checker<'d> {
                 Some(_) => levels.push((b, name)),
             }
         }
+        if !self.shared_outputs_agree(operators, &order, &levels) {
+            return;
+        }
         self.model.hierarchies.push(Hierarchy {
             name: h.name.name.clone(),
             span: h.name.span,
@@ -1652,6 +1656,96 @@ impl<'d> Checker<'d> {
             order,
             levels,
         });
+    }
+}
+
+impl Checker<'_> {
+    /// Every summed output — a motor output (eq. 3.21) or a DOA (eq. 3.24) — has one defuzzifier
+    /// and resolution per hierarchy; the parents of a child share a DOA variable.
+    fn shared_outputs_agree(
+        &mut self,
+        hier_ops: OperatorSettings,
+        order: &[BehaviorId],
+        levels: &[(BehaviorId, String)],
+    ) -> bool {
+        let mut ok = true;
+        // (variable, defuzzifier, resolution, ruleset span, behavior name)
+        let mut seen: Vec<(VarId, Defuzzifier, u32, Span, String)> = Vec::new();
+        let mut doa_of: HashMap<BehaviorId, (VarId, Span)> = HashMap::new();
+        for &b in order {
+            let beh = self.model.behavior(b).clone();
+            let outer = beh.operators.or(hier_ops).or(OperatorSettings::DEFAULT);
+            let mut uses: Vec<(VarId, &Ruleset)> = Vec::new();
+            match &beh.kind {
+                BehaviorKind::Primitive { outputs, rules, .. } => {
+                    uses.extend(outputs.iter().map(|v| (*v, rules)))
+                }
+                BehaviorKind::Composite { doa, levels: ls, children } => {
+                    let level = levels.iter().find(|(x, _)| *x == b).map(|(_, l)| l.as_str());
+                    if let Some(rs) =
+                        level.and_then(|l| ls.iter().find(|x| x.name == l)).and_then(|l| l.rules.as_ref())
+                    {
+                        uses.push((*doa, rs));
+                        for c in children {
+                            if let Some((other, first)) = doa_of.get(c) {
+                                if other != doa {
+                                    let d = Diagnostic::error(
+                                        Code::ConflictingOutput,
+                                        format!(
+                                            "the parents of `{}` use different DOA variables, `{}` and `{}`",
+                                            self.model.behavior(*c).name,
+                                            self.model.var(*other).name,
+                                            self.model.var(*doa).name
+                                        ),
+                                        rs.span,
+                                        format!("`{}` gives DOAs on `{}`", beh.name, self.model.var(*doa).name),
+                                    )
+                                    .with_label(*first, "another parent uses this one")
+                                    .with_help("a child's DOA sets are summed across its parents (eq. 3.24): use one DOA variable");
+                                    self.diags.push(d);
+                                    ok = false;
+                                }
+                            } else {
+                                doa_of.insert(*c, (*doa, rs.span));
+                            }
+                        }
+                    }
+                }
+            }
+            // (Priorities are defuzzified one behavior at a time: each may choose its own.)
+            for (var, rs) in uses {
+                let s = rs.operators.or(outer);
+                let (d, r) = (
+                    s.defuzzifier.unwrap_or(Defuzzifier::CenterOfSums),
+                    s.resolution.unwrap_or(DEFAULT_RESOLUTION),
+                );
+                match seen.iter().find(|x| x.0 == var) {
+                    Some((_, d0, r0, span0, who)) if (*d0, *r0) != (d, r) => {
+                        let d = Diagnostic::error(
+                            Code::ConflictingOutput,
+                            format!(
+                                "`{}` is defuzzified by {} at {} points in `{who}` but by {} at {} points in `{}`",
+                                self.model.var(var).name,
+                                d0.keyword(),
+                                r0,
+                                d.keyword(),
+                                r,
+                                beh.name
+                            ),
+                            rs.span,
+                            "this ruleset",
+                        )
+                        .with_label(*span0, "the other one")
+                        .with_help("an output has one defuzzifier and resolution per hierarchy: set them in the hierarchy's `operators`");
+                        self.diags.push(d);
+                        ok = false;
+                    }
+                    Some(_) => {}
+                    None => seen.push((var, d, r, rs.span, beh.name.clone())),
+                }
+            }
+        }
+        ok
     }
 }
 

@@ -8,6 +8,7 @@
 //! plan is.
 
 use crate::math::MathExpr;
+pub use crate::membership::Shape;
 use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
 use crate::source::Span;
 
@@ -93,114 +94,6 @@ pub struct Term {
     pub height: f64,
 }
 
-/// A membership function with validated parameters (docs/language.md, "Membership functions").
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
-    Triangle {
-        a: f64,
-        b: f64,
-        c: f64,
-    },
-    Trapezoid {
-        a: f64,
-        b: f64,
-        c: f64,
-        d: f64,
-    },
-    LeftShoulder {
-        a: f64,
-        b: f64,
-    },
-    RightShoulder {
-        a: f64,
-        b: f64,
-    },
-    Ramp {
-        start: f64,
-        end: f64,
-    },
-    Rectangle {
-        a: f64,
-        b: f64,
-    },
-    Singleton {
-        x: f64,
-    },
-    Gaussian {
-        mean: f64,
-        sd: f64,
-    },
-    GaussianProduct {
-        mean_a: f64,
-        sd_a: f64,
-        mean_b: f64,
-        sd_b: f64,
-    },
-    Bell {
-        center: f64,
-        width: f64,
-        slope: f64,
-    },
-    Sigmoid {
-        inflection: f64,
-        slope: f64,
-    },
-    SigmoidDifference {
-        left: f64,
-        rising: f64,
-        falling: f64,
-        right: f64,
-    },
-    SigmoidProduct {
-        left: f64,
-        rising: f64,
-        falling: f64,
-        right: f64,
-    },
-    SShape {
-        start: f64,
-        end: f64,
-    },
-    ZShape {
-        start: f64,
-        end: f64,
-    },
-    PiShape {
-        a: f64,
-        b: f64,
-        c: f64,
-        d: f64,
-    },
-    Cosine {
-        center: f64,
-        width: f64,
-    },
-    Concave {
-        inflection: f64,
-        end: f64,
-    },
-    Spike {
-        center: f64,
-        width: f64,
-    },
-    Binary {
-        start: f64,
-        direction: f64,
-    },
-    Arc {
-        start: f64,
-        end: f64,
-    },
-    SemiEllipse {
-        start: f64,
-        end: f64,
-    },
-    /// Piecewise linear through `(x, y)` points with non-decreasing `x`.
-    Points(Vec<(f64, f64)>),
-    /// Any expression in `x` (only [`crate::math::Leaf::X`] leaves).
-    Function(MathExpr),
-}
-
 /// Operator choices of one scope; `None` inherits from the enclosing scope.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct OperatorSettings {
@@ -212,7 +105,20 @@ pub struct OperatorSettings {
     pub resolution: Option<u32>,
 }
 
+/// Sample points per output universe when no `resolution` is set.
+pub const DEFAULT_RESOLUTION: u32 = 201;
+
 impl OperatorSettings {
+    /// The defaults every scope inherits last (docs/language.md, "Operators").
+    pub const DEFAULT: OperatorSettings = OperatorSettings {
+        conjunction: Some(TNorm::Min),
+        disjunction: Some(SNorm::Max),
+        implication: Some(TNorm::Product),
+        aggregation: Some(SNorm::Max),
+        defuzzifier: Some(Defuzzifier::CenterOfSums),
+        resolution: Some(DEFAULT_RESOLUTION),
+    };
+
     /// `self` where set, `outer` elsewhere.
     pub fn or(self, outer: OperatorSettings) -> OperatorSettings {
         OperatorSettings {

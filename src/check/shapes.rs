@@ -155,8 +155,8 @@ pub fn build(name: &str, p: &[f64]) -> Result<Shape, ParamError> {
             Shape::Spike { center: p[0], width: p[1] }
         }
         "binary" => {
-            if p[1] == 0.0 {
-                return Err(err(1, "`direction` must be positive or negative, not zero"));
+            if p[1] == p[0] {
+                return Err(err(1, "`direction` must differ from `start` (above: true to the right)"));
             }
             Shape::Binary { start: p[0], direction: p[1] }
         }
@@ -185,5 +185,5 @@ pub fn points(pts: Vec<(f64, f64)>) -> Result<Shape, ParamError> {
             return Err(err(i, "points must be ordered by x"));
         }
     }
-    Ok(Shape::Points(pts))
+    Ok(Shape::Points { points: pts })
 }

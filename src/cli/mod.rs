@@ -9,6 +9,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use fzb::FileProvider;
 
+mod eval;
+
 #[derive(Parser)]
 #[command(name = "fzb", version, about = "Compiler and workbench for adaptive fuzzy behavior hierarchies")]
 struct Cli {
@@ -26,6 +28,47 @@ enum Command {
         #[command(flatten)]
         output: DiagnosticOutput,
     },
+    /// Compile a hierarchy to its flat evaluation plan.
+    Compile {
+        /// The .fzb file.
+        file: String,
+        /// The hierarchy to compile (default: the first in the file).
+        #[arg(long)]
+        hierarchy: Option<String>,
+        /// What to write: the plan as JSON, or its readable listing.
+        #[arg(long, value_enum, default_value_t = Emit::Text)]
+        emit: Emit,
+        /// Write to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<String>,
+        #[command(flatten)]
+        diagnostics: DiagnosticFlags,
+    },
+    /// Evaluate a hierarchy (a .fzb file or a compiled PLAN.json) on crisp inputs.
+    Eval(eval::EvalArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Emit {
+    Json,
+    Text,
+}
+
+/// Diagnostic options of commands whose own output has a `--format` (compile, eval).
+#[derive(clap::Args)]
+struct DiagnosticFlags {
+    /// How diagnostics of the input file are printed.
+    #[arg(long = "diagnostics", value_enum, default_value_t = Format::Human)]
+    diagnostic_format: Format,
+    /// When to colour human diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+impl DiagnosticFlags {
+    fn output(&self) -> DiagnosticOutput {
+        DiagnosticOutput { format: self.diagnostic_format, color: self.color }
+    }
 }
 
 #[derive(clap::Args)]
@@ -68,25 +111,92 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { files, output } => check(&files, &output),
+        Command::Compile { file, hierarchy, emit, output, diagnostics } => {
+            compile(&file, hierarchy.as_deref(), emit, output.as_deref(), &diagnostics.output())
+        }
+        Command::Eval(args) => eval::run(&args),
     }
 }
 
-fn check(files: &[String], output: &DiagnosticOutput) -> ExitCode {
-    let mut failed = false;
+/// Prints an error of the command itself (not a diagnostic of a file) and fails.
+fn fail(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::FAILURE
+}
+
+/// Checks a file and compiles one of its hierarchies; diagnostics are printed on failure.
+fn load_plan(
+    file: &str,
+    hierarchy: Option<&str>,
+    output: &DiagnosticOutput,
+) -> Result<fzb::plan::Plan, ExitCode> {
+    let checked = fzb::check(file, &Disk);
+    print_diagnostics(&checked, output);
+    let Some(model) = &checked.model else {
+        let errors = checked.diagnostics.iter().filter(|d| d.severity == fzb::Severity::Error).count();
+        return Err(fail(format!("`{file}` has {errors} error{}", if errors == 1 { "" } else { "s" })));
+    };
+    fzb::plan::compile_named(model, &checked.sources, hierarchy).map_err(fail)
+}
+
+fn print_diagnostics(checked: &fzb::Checked, output: &DiagnosticOutput) {
+    if checked.diagnostics.is_empty() {
+        return;
+    }
     let color = match output.color {
         Color::Always => true,
         Color::Never => false,
         Color::Auto => std::io::stderr().is_terminal(),
     };
+    match output.format {
+        Format::Json => print!("{}", fzb::render::json(&checked.diagnostics, &checked.sources)),
+        Format::Short => eprint!("{}", fzb::render::short(&checked.diagnostics, &checked.sources)),
+        Format::Human => eprint!("{}", fzb::render::human(&checked.diagnostics, &checked.sources, color)),
+    }
+}
+
+/// Writes `text` to `path`, or to standard output.
+fn write_out(path: Option<&str>, text: &str) -> ExitCode {
+    match path {
+        Some(p) => match std::fs::write(p, text) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => fail(format!("cannot write `{p}`: {e}")),
+        },
+        None => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+    }
+}
+
+fn compile(
+    file: &str,
+    hierarchy: Option<&str>,
+    emit: Emit,
+    output: Option<&str>,
+    diags: &DiagnosticOutput,
+) -> ExitCode {
+    let plan = match load_plan(file, hierarchy, diags) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let text = match emit {
+        Emit::Text => fzb::plan::listing(&plan),
+        Emit::Json => match serde_json::to_string_pretty(&plan) {
+            Ok(s) => s + "\n",
+            Err(e) => return fail(format!("cannot serialise the plan: {e}")),
+        },
+    };
+    write_out(output, &text)
+}
+
+fn check(files: &[String], output: &DiagnosticOutput) -> ExitCode {
+    let mut failed = false;
     for path in files {
         let checked = fzb::check(path, &Disk);
         let errors = checked.diagnostics.iter().filter(|d| d.severity == fzb::Severity::Error).count();
         failed |= errors > 0;
-        match output.format {
-            Format::Json => print!("{}", fzb::render::json(&checked.diagnostics, &checked.sources)),
-            Format::Short => eprint!("{}", fzb::render::short(&checked.diagnostics, &checked.sources)),
-            Format::Human => eprint!("{}", fzb::render::human(&checked.diagnostics, &checked.sources, color)),
-        }
+        print_diagnostics(&checked, output);
         if !matches!(output.format, Format::Json) {
             match errors {
                 0 => eprintln!("{path}: ok"),
@@ -96,4 +206,13 @@ fn check(files: &[String], output: &DiagnosticOutput) -> ExitCode {
         }
     }
     if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn command_line_is_consistent() {
+        use clap::CommandFactory;
+        super::Cli::command().debug_assert();
+    }
 }

@@ -1,0 +1,674 @@
+//! The engine: executes a [`Plan`] on crisp inputs (seed eq. 3.12–3.26).
+//!
+//! Per evaluation, in the order of seed §3.4: reset; read inputs (clamped into their universes;
+//! NaN is an error) and fuzzify them; run the state program (sensors, adaptive priorities);
+//! evaluate behaviors top-down — the root has DOA 1, each composite's ruleset gives its children
+//! DOA sets that are combined across parents by eq. 3.24 and, in `extended` modulation, scaled by
+//! S_p of eq. 3.25 (eq. 3.26); a behavior below its threshold, or given no DOA, is skipped; each
+//! primitive's output sets are weighted by its DOA and summed across primitives (eq. 3.21); then
+//! defuzzify (eq. 3.22). All buffers are allocated by [`Engine::new`]: evaluating allocates
+//! nothing.
+
+mod sets;
+
+use crate::math::Leaf;
+use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
+use crate::plan::{BehaviorKind, Grid, Op, Plan, Purpose, Role, Step, Target};
+pub use sets::Active;
+
+/// Why an evaluation failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EvalError {
+    /// Wrong number of inputs.
+    Arity { expected: usize, found: usize },
+    /// An input was NaN.
+    NotANumber { input: String },
+    /// A sensor or defuzzified value came out NaN or infinite.
+    NotFinite { what: String },
+}
+
+impl std::fmt::Display for EvalError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EvalError::Arity { expected, found } => write!(f, "expected {expected} inputs, found {found}"),
+            EvalError::NotANumber { input } => write!(f, "input `{input}` is NaN"),
+            EvalError::NotFinite { what } => write!(f, "`{what}` is not a finite number"),
+        }
+    }
+}
+
+impl std::error::Error for EvalError {}
+
+/// What a non-fuzzy behavior sees: the crisp state of this evaluation.
+pub struct State<'a> {
+    plan: &'a Plan,
+    values: &'a [f64],
+    priorities: &'a [f64],
+}
+
+impl State<'_> {
+    /// The crisp value of a state variable (input or sensor) by name.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        self.plan
+            .variables
+            .iter()
+            .position(|v| v.name == name && v.role != Role::Output)
+            .map(|i| self.values[i])
+    }
+
+    /// The adaptive priority of a behavior by name (NaN if it has none).
+    pub fn priority(&self, name: &str) -> Option<f64> {
+        self.plan.behavior_named(name).map(|b| self.priorities[b as usize])
+    }
+
+    /// Values of every plan variable, by plan variable id (outputs are 0).
+    pub fn values(&self) -> &[f64] {
+        self.values
+    }
+}
+
+/// A non-fuzzy behavior (a crisp table, a learned policy): it writes one crisp value per target
+/// of the behavior it replaces — a motor command per output of a primitive, a DOA per child of a
+/// composite. Each value enters the hierarchy as a singleton (seed §3.2, §6.4).
+pub trait Policy: Send {
+    fn act(&mut self, state: &State<'_>, out: &mut [f64]);
+}
+
+/// Accumulated contributions to one summed quantity (an output variable or a child's DOA).
+#[derive(Clone, Debug, Default)]
+struct Acc {
+    /// `Σ w Σ_i β(u_i)` and `Σ w Σ_i u_i β(u_i)` over contributions of weight `w`.
+    s0: f64,
+    s1: f64,
+    /// `Σ Σ_i u_i β(u_i)` unweighted (the denominator of S_p, eq. 3.25).
+    m1: f64,
+    /// Weighted-average defuzzifier: `Σ w A` and `Σ w A c`.
+    w0: f64,
+    w1: f64,
+    /// `Σ w β(u_i)`, when the defuzzifier needs the whole set.
+    samples: Vec<f64>,
+}
+
+impl Acc {
+    fn reset(&mut self) {
+        (self.s0, self.s1, self.m1, self.w0, self.w1) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        self.samples.fill(0.0);
+    }
+}
+
+/// One recorded evaluation (`Engine::eval_traced`).
+#[derive(Clone, Debug, Default)]
+pub struct Trace {
+    /// Per ruleset, the activation of each rule (after weight); empty when not evaluated.
+    pub activations: Vec<Vec<f64>>,
+    /// Per motor output (plan order): the summed fuzzy set at each grid point.
+    pub output_sets: Vec<Vec<(f64, f64)>>,
+}
+
+/// Executes one plan. Not `Sync`: give each thread its own engine (they are cheap to clone).
+pub struct Engine {
+    plan: Plan,
+    values: Vec<f64>,
+    mu: Vec<f64>,
+    stack: Vec<f64>,
+    /// Per-term activation of the ruleset being evaluated, indexed `slot * width + local term`.
+    act: Vec<f64>,
+    width: usize,
+    /// Active terms of the current slot.
+    active: Vec<Active>,
+    /// Every (slot, activation) of the current ruleset, for non-shareable aggregations.
+    pairs: Vec<(u32, Active)>,
+    /// Accumulators per variable (outputs) and per behavior (child DOAs).
+    var_acc: Vec<Acc>,
+    child_acc: Vec<Acc>,
+    doa: Vec<f64>,
+    raw_doa: Vec<f64>,
+    priorities: Vec<f64>,
+    outputs: Vec<f64>,
+    set_buf: Vec<f64>,
+    /// Per variable: the merged piecewise-linear forms of its terms (outputs only).
+    tables: Vec<Option<sets::LinearTable>>,
+    crisp: Vec<f64>,
+    policies: Vec<Option<Box<dyn Policy>>>,
+    force_sampled: bool,
+    trace: Option<Trace>,
+}
+
+fn needs_samples(d: Defuzzifier) -> bool {
+    matches!(
+        d,
+        Defuzzifier::Bisector
+            | Defuzzifier::MeanOfMaximum
+            | Defuzzifier::SmallestOfMaximum
+            | Defuzzifier::LargestOfMaximum
+    )
+}
+
+impl Clone for Engine {
+    /// A fresh engine on the same plan (attached policies are not cloned).
+    fn clone(&self) -> Self {
+        let mut e = Engine::new(self.plan.clone());
+        e.force_sampled = self.force_sampled;
+        e
+    }
+}
+
+impl Engine {
+    pub fn new(plan: Plan) -> Engine {
+        let width = plan.variables.iter().map(|v| v.term_count as usize).max().unwrap_or(0);
+        let slots = plan.rulesets.iter().map(|r| r.slot_vars.len()).max().unwrap_or(0).max(1);
+        let depth = plan.rulesets.iter().map(|r| r.stack_depth as usize).max().unwrap_or(0).max(1);
+        let max_n = plan
+            .variables
+            .iter()
+            .filter_map(|v| v.output.as_ref())
+            .map(|o| o.grid.n as usize)
+            .max()
+            .unwrap_or(0);
+        let acc_for = |v: &crate::plan::Variable| Acc {
+            samples: match &v.output {
+                Some(o) if needs_samples(o.defuzzifier) => vec![0.0; o.grid.n as usize],
+                _ => Vec::new(),
+            },
+            ..Acc::default()
+        };
+        let var_acc: Vec<Acc> = plan.variables.iter().map(acc_for).collect();
+        let child_acc: Vec<Acc> = plan
+            .behaviors
+            .iter()
+            .map(|b| {
+                // A child's DOA set lives on its parents' DOA variable.
+                let doa = b.parents.first().and_then(|p| match plan.behaviors[*p as usize].kind {
+                    BehaviorKind::Composite { doa, .. } => Some(doa),
+                    BehaviorKind::Primitive => None,
+                });
+                doa.map(|d| acc_for(plan.var(d))).unwrap_or_default()
+            })
+            .collect();
+        let max_consequents = plan
+            .rulesets
+            .iter()
+            .map(|r| r.rules.iter().map(|x| x.consequents.len()).sum::<usize>())
+            .max()
+            .unwrap_or(0);
+        let max_targets = plan.behaviors.iter().map(|b| b.targets.len()).max().unwrap_or(0);
+        let n_b = plan.behaviors.len();
+        Engine {
+            values: vec![0.0; plan.variables.len()],
+            mu: vec![0.0; plan.terms.len()],
+            stack: vec![0.0; depth],
+            act: vec![0.0; slots * width.max(1)],
+            width: width.max(1),
+            active: Vec::with_capacity(width.max(1).max(max_consequents)),
+            pairs: Vec::with_capacity(max_consequents),
+            var_acc,
+            child_acc,
+            doa: vec![0.0; n_b],
+            raw_doa: vec![0.0; n_b],
+            priorities: vec![f64::NAN; n_b],
+            outputs: vec![0.0; plan.outputs.len()],
+            set_buf: vec![0.0; max_n],
+            tables: (0..plan.variables.len() as u32)
+                .map(|v| {
+                    plan.var(v).output.as_ref().and_then(|o| sets::LinearTable::new(plan.terms_of(v), o.grid))
+                })
+                .collect(),
+            crisp: vec![0.0; max_targets],
+            policies: (0..n_b).map(|_| None).collect(),
+            force_sampled: false,
+            trace: None,
+            plan,
+        }
+    }
+
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Always sample output sets instead of using closed forms (for testing the fast path).
+    pub fn set_force_sampled(&mut self, on: bool) {
+        self.force_sampled = on;
+    }
+
+    /// Replaces a behavior's fuzzy ruleset by a non-fuzzy policy.
+    pub fn attach(&mut self, behavior: &str, policy: Box<dyn Policy>) -> Result<(), String> {
+        let b = self
+            .plan
+            .behavior_named(behavior)
+            .ok_or_else(|| format!("no behavior `{behavior}` in the plan"))?;
+        self.policies[b as usize] = Some(policy);
+        Ok(())
+    }
+
+    /// Motor outputs of the last evaluation, in `plan().outputs` order.
+    pub fn outputs(&self) -> &[f64] {
+        &self.outputs
+    }
+
+    /// Final DOA (α′, eq. 3.26) of every behavior of the last evaluation, plan order.
+    pub fn doas(&self) -> &[f64] {
+        &self.doa
+    }
+
+    /// Adaptive priority of every behavior (NaN where it has no priority ruleset).
+    pub fn priorities(&self) -> &[f64] {
+        &self.priorities
+    }
+
+    /// Crisp value of every plan variable in the last evaluation (outputs: their defuzzified value).
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Evaluates and records rule activations and output sets (allocates; for `--trace`).
+    pub fn eval_traced(&mut self, inputs: &[f64]) -> Result<Trace, EvalError> {
+        let saved = self.force_sampled;
+        self.force_sampled = true;
+        let mut trace =
+            Trace { activations: vec![Vec::new(); self.plan.rulesets.len()], output_sets: Vec::new() };
+        let sample_all: Vec<Vec<f64>> = self
+            .plan
+            .variables
+            .iter()
+            .map(|v| v.output.as_ref().map_or(Vec::new(), |o| vec![0.0; o.grid.n as usize]))
+            .collect();
+        let kept: Vec<Vec<f64>> = self
+            .var_acc
+            .iter_mut()
+            .zip(sample_all)
+            .map(|(a, s)| std::mem::replace(&mut a.samples, s))
+            .collect();
+        self.trace = Some(std::mem::take(&mut trace));
+        let result = self.eval(inputs);
+        let mut trace = self.trace.take().unwrap_or_default();
+        for &o in &self.plan.outputs {
+            let spec = self.plan.var(o).output.as_ref().expect("outputs have a spec");
+            let acc = &self.var_acc[o as usize];
+            trace
+                .output_sets
+                .push(acc.samples.iter().enumerate().map(|(i, m)| (spec.grid.point(i), *m)).collect());
+        }
+        for (a, s) in self.var_acc.iter_mut().zip(kept) {
+            a.samples = s;
+        }
+        self.force_sampled = saved;
+        result.map(|_| trace)
+    }
+
+    /// Evaluates the plan on `inputs` (in `plan().inputs` order).
+    pub fn eval(&mut self, inputs: &[f64]) -> Result<(), EvalError> {
+        if inputs.len() != self.plan.inputs.len() {
+            return Err(EvalError::Arity { expected: self.plan.inputs.len(), found: inputs.len() });
+        }
+        for (k, &x) in inputs.iter().enumerate() {
+            let v = self.plan.inputs[k];
+            let var = self.plan.var(v);
+            if x.is_nan() {
+                return Err(EvalError::NotANumber { input: var.name.clone() });
+            }
+            self.values[v as usize] = x.clamp(var.min, var.max);
+            self.fuzzify(v);
+        }
+        self.priorities.fill(f64::NAN);
+        for s in 0..self.plan.steps.len() {
+            match &self.plan.steps[s] {
+                Step::Sensor { var, expr } => {
+                    let (values, priorities) = (&self.values, &self.priorities);
+                    let x = expr.eval(&|l| match l {
+                        Leaf::Var(v) => values[v as usize],
+                        Leaf::Priority(b) => priorities[b as usize],
+                        Leaf::X => f64::NAN,
+                    });
+                    let v = self.plan.var(*var);
+                    if !x.is_finite() {
+                        return Err(EvalError::NotFinite { what: v.name.clone() });
+                    }
+                    self.values[*var as usize] = x.clamp(v.min, v.max);
+                    self.fuzzify(*var);
+                }
+                &Step::Priority { behavior, ruleset } => {
+                    let var = self.plan.rulesets[ruleset as usize].slot_vars[0];
+                    self.var_acc[var as usize].reset();
+                    self.run_ruleset(ruleset, 1.0);
+                    let p = self.defuzzify_var(var)?;
+                    self.priorities[behavior as usize] = p;
+                }
+            }
+        }
+        self.hierarchy()
+    }
+
+    fn fuzzify(&mut self, v: u32) {
+        let var = self.plan.var(v);
+        let x = self.values[v as usize];
+        let first = var.first_term as usize;
+        for (k, t) in self.plan.terms_of(v).iter().enumerate() {
+            self.mu[first + k] = t.membership(x);
+        }
+    }
+
+    fn hierarchy(&mut self) -> Result<(), EvalError> {
+        for &o in &self.plan.outputs {
+            self.var_acc[o as usize].reset();
+        }
+        for a in &mut self.child_acc {
+            a.reset();
+        }
+        self.doa.fill(0.0);
+        self.raw_doa.fill(0.0);
+        let extended = self.plan.modulation == Modulation::Extended;
+        for b in 0..self.plan.behaviors.len() {
+            let beh = &self.plan.behaviors[b];
+            if b == 0 {
+                self.doa[0] = 1.0;
+                self.raw_doa[0] = 1.0;
+            } else if !beh.parents.is_empty() {
+                // Eq. 3.24: α_p = CoS of Σ_c α_c B_c→p; eq. 3.25/3.26: α′_p = α_p S_p.
+                let doa_var = match self.plan.behaviors[beh.parents[0] as usize].kind {
+                    BehaviorKind::Composite { doa, .. } => doa,
+                    BehaviorKind::Primitive => unreachable!("parents are composites"),
+                };
+                let acc = &self.child_acc[b];
+                let spec = self.plan.var(doa_var).output.as_ref().expect("DOA variables are outputs");
+                let alpha = if acc.s0 > 0.0 || acc.w0 > 0.0 || acc.samples.iter().any(|s| *s > 0.0) {
+                    defuzzify(spec.defuzzifier, spec.grid, acc, spec.default)
+                } else {
+                    0.0
+                };
+                let scale = if !extended {
+                    1.0
+                } else if acc.m1 != 0.0 {
+                    acc.s1 / acc.m1
+                } else {
+                    0.0
+                };
+                let v = alpha * scale;
+                if !v.is_finite() {
+                    return Err(EvalError::NotFinite { what: format!("DOA of {}", beh.name) });
+                }
+                self.raw_doa[b] = alpha;
+                self.doa[b] = v;
+            }
+            let beh = &self.plan.behaviors[b];
+            let weight = self.doa[b];
+            if weight <= 0.0 || weight < beh.threshold {
+                continue;
+            }
+            if self.policies[b].is_some() {
+                self.run_policy(b, weight);
+            } else {
+                self.run_ruleset(beh.ruleset, weight);
+            }
+        }
+        for k in 0..self.plan.outputs.len() {
+            let o = self.plan.outputs[k];
+            let v = self.defuzzify_var(o)?;
+            self.values[o as usize] = v;
+            self.outputs[k] = v;
+        }
+        Ok(())
+    }
+
+    fn defuzzify_var(&self, var: u32) -> Result<f64, EvalError> {
+        let v = self.plan.var(var);
+        let spec = v.output.as_ref().expect("outputs have a spec");
+        let value = defuzzify(spec.defuzzifier, spec.grid, &self.var_acc[var as usize], spec.default);
+        if value.is_finite() {
+            Ok(value.clamp(v.min, v.max))
+        } else {
+            Err(EvalError::NotFinite { what: v.name.clone() })
+        }
+    }
+
+    /// Evaluates a ruleset and adds its output sets, weighted by `weight`, to its targets.
+    fn run_ruleset(&mut self, r: u32, weight: f64) {
+        let rs = &self.plan.rulesets[r as usize];
+        let ops = rs.operators;
+        let slots = rs.slot_vars.len();
+        let width = self.width;
+        self.act[..slots * width].fill(0.0);
+        self.pairs.clear();
+        let general = ops.aggregation != SNorm::Max
+            && !(ops.aggregation == SNorm::UnboundedSum && ops.implication == TNorm::Product);
+        for (k, rule) in rs.rules.iter().enumerate() {
+            let a = rule.weight
+                * eval_program(&rule.program, &self.mu, &mut self.stack, ops.conjunction, ops.disjunction);
+            if let Some(t) = &mut self.trace {
+                if t.activations[r as usize].len() < rs.rules.len() {
+                    t.activations[r as usize].resize(rs.rules.len(), 0.0);
+                }
+                t.activations[r as usize][k] = a;
+            }
+            if a <= 0.0 && rule.consequents.iter().all(|c| c.hedges.is_empty()) {
+                continue; // hedges aside, a rule that did not fire adds nothing
+            }
+            for c in &rule.consequents {
+                let mut d = a;
+                for h in c.hedges.iter().rev() {
+                    d = h.apply(d);
+                }
+                if d <= 0.0 {
+                    continue;
+                }
+                if general {
+                    // Other s-norms do not distribute over scaled sets: keep every activation.
+                    self.pairs.push((c.slot, Active { term: c.term, degree: d }));
+                    continue;
+                }
+                // Rules sharing a term share one scaled set: exact for max aggregation (any
+                // t-norm implication is monotone) and for sums under Larsen's product.
+                let var = self.plan.var(rs.slot_vars[c.slot as usize]);
+                let local = (c.term - var.first_term) as usize;
+                let cell = &mut self.act[c.slot as usize * width + local];
+                *cell = if ops.aggregation == SNorm::Max { cell.max(d) } else { *cell + d };
+            }
+        }
+        let purpose = rs.purpose;
+        let owner = rs.behavior as usize;
+        for slot in 0..slots {
+            let var = self.plan.rulesets[r as usize].slot_vars[slot];
+            let target = match purpose {
+                Purpose::Priority => Target::Output { var },
+                Purpose::Behavior => self.plan.behaviors[owner].targets[slot],
+            };
+            self.slot_set(r, slot, var, target, weight, general);
+        }
+    }
+
+    /// Adds one slot's output set to its target.
+    fn slot_set(&mut self, r: u32, slot: usize, var: u32, target: Target, weight: f64, general: bool) {
+        let v = self.plan.var(var);
+        let spec = v.output.as_ref().expect("slot variables are outputs");
+        let grid = spec.grid;
+        let first = v.first_term;
+        self.active.clear();
+        if general {
+            self.active.extend(self.pairs.iter().filter(|(s, _)| *s as usize == slot).map(|(_, a)| *a));
+        } else {
+            for local in 0..v.term_count as usize {
+                let d = self.act[slot * self.width + local];
+                if d > 0.0 {
+                    self.active.push(Active { term: first + local as u32, degree: d });
+                }
+            }
+        }
+        if self.active.is_empty() {
+            return;
+        }
+        let ops = self.plan.rulesets[r as usize].operators;
+        let acc = match target {
+            Target::Output { var } => &mut self.var_acc[var as usize],
+            Target::Child { behavior } => &mut self.child_acc[behavior as usize],
+        };
+        let is_child = matches!(target, Target::Child { .. });
+        if spec.defuzzifier == Defuzzifier::WeightedAverage {
+            for a in &self.active {
+                let t = &self.plan.terms[a.term as usize];
+                let centroid = if t.moments.0 > 0.0 { t.moments.1 / t.moments.0 } else { 0.0 };
+                acc.w0 += weight * a.degree;
+                acc.w1 += weight * a.degree * centroid;
+            }
+        }
+        let need_samples = !acc.samples.is_empty();
+        let closed = if need_samples || self.force_sampled || general {
+            None
+        } else {
+            let table = self.tables[var as usize].as_ref();
+            sets::closed_form(
+                &self.plan.terms,
+                first,
+                table,
+                &self.active,
+                ops.implication,
+                ops.aggregation,
+                grid,
+            )
+        };
+        let (s0, s1) = match closed {
+            Some(m) => m,
+            None => {
+                let buf = &mut self.set_buf[..grid.n as usize];
+                sets::sample(&self.plan.terms, &self.active, ops.implication, ops.aggregation, buf);
+                if need_samples {
+                    for (s, b) in acc.samples.iter_mut().zip(buf.iter()) {
+                        *s += weight * b;
+                    }
+                }
+                sets::moments_of(buf, grid)
+            }
+        };
+        acc.s0 += weight * s0;
+        acc.s1 += weight * s1;
+        if is_child {
+            acc.m1 += s1;
+        }
+    }
+
+    fn run_policy(&mut self, b: usize, weight: f64) {
+        let n = self.plan.behaviors[b].targets.len();
+        if let Some(mut policy) = self.policies[b].take() {
+            let state = State { plan: &self.plan, values: &self.values, priorities: &self.priorities };
+            policy.act(&state, &mut self.crisp[..n]);
+            self.policies[b] = Some(policy);
+        }
+        let doa_var = match self.plan.behaviors[b].kind {
+            BehaviorKind::Composite { doa, .. } => Some(doa),
+            BehaviorKind::Primitive => None,
+        };
+        for slot in 0..n {
+            let target = self.plan.behaviors[b].targets[slot];
+            let var = match target {
+                Target::Output { var } => var,
+                Target::Child { .. } => doa_var.expect("composites have a DOA variable"),
+            };
+            let v = self.plan.var(var);
+            let y = self.crisp[slot];
+            if !y.is_finite() {
+                continue;
+            }
+            let y = y.clamp(v.min, v.max);
+            let grid = v.output.as_ref().expect("outputs have a spec").grid;
+            let acc = match target {
+                Target::Output { var } => &mut self.var_acc[var as usize],
+                Target::Child { behavior } => &mut self.child_acc[behavior as usize],
+            };
+            // A singleton of mass 1 at y.
+            acc.s0 += weight;
+            acc.s1 += weight * y;
+            acc.w0 += weight;
+            acc.w1 += weight * y;
+            if matches!(target, Target::Child { .. }) {
+                acc.m1 += y;
+            }
+            if !acc.samples.is_empty() {
+                acc.samples[grid.nearest(y)] += weight;
+            }
+        }
+    }
+}
+
+/// Evaluates a postfix antecedent on memberships `mu`.
+fn eval_program(program: &[Op], mu: &[f64], stack: &mut [f64], and: TNorm, or: SNorm) -> f64 {
+    let mut top = 0;
+    for op in program {
+        match *op {
+            Op::Term { term } => {
+                stack[top] = mu[term as usize];
+                top += 1;
+            }
+            Op::Hedge { hedge } => {
+                stack[top - 1] =
+                    if hedge == Hedge::Not { 1.0 - stack[top - 1] } else { hedge.apply(stack[top - 1]) };
+            }
+            Op::And => {
+                top -= 1;
+                stack[top - 1] = and.apply(stack[top - 1], stack[top]);
+            }
+            Op::Or => {
+                top -= 1;
+                stack[top - 1] = or.apply(stack[top - 1], stack[top]);
+            }
+        }
+    }
+    if top == 0 { 0.0 } else { stack[0] }
+}
+
+/// A crisp value from accumulated contributions; `default` when nothing contributed.
+fn defuzzify(d: Defuzzifier, grid: Grid, acc: &Acc, default: f64) -> f64 {
+    match d {
+        Defuzzifier::CenterOfSums | Defuzzifier::Centroid => {
+            if acc.s0 > 0.0 {
+                acc.s1 / acc.s0
+            } else {
+                default
+            }
+        }
+        Defuzzifier::WeightedAverage => {
+            if acc.w0 > 0.0 {
+                acc.w1 / acc.w0
+            } else {
+                default
+            }
+        }
+        Defuzzifier::Bisector => {
+            // fuzzylite: grow areas from both ends until they meet.
+            let s = &acc.samples;
+            let (mut left, mut right) = (0usize, s.len());
+            let (mut la, mut ra) = (0.0, 0.0);
+            while left < right {
+                if la <= ra {
+                    la += s[left];
+                    left += 1;
+                } else {
+                    right -= 1;
+                    ra += s[right];
+                }
+            }
+            if la + ra <= 0.0 {
+                return default;
+            }
+            let (xl, xr) = (grid.point(left.saturating_sub(1)), grid.point(right.min(s.len() - 1)));
+            (la * xr + ra * xl) / (la + ra)
+        }
+        Defuzzifier::MeanOfMaximum | Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+            let s = &acc.samples;
+            let top = s.iter().copied().fold(0.0, f64::max);
+            if top <= 0.0 {
+                return default;
+            }
+            let at_top = || s.iter().enumerate().filter(|(_, v)| **v == top).map(|(i, _)| grid.point(i));
+            // (a double-ended iterator: `next_back` finds the largest without a full scan)
+            match d {
+                Defuzzifier::SmallestOfMaximum => at_top().next().unwrap_or(default),
+                Defuzzifier::LargestOfMaximum => at_top().next_back().unwrap_or(default),
+                _ => {
+                    let (n, sum) = at_top().fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
+                    sum / n as f64
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,220 @@
+//! Moments of a behavior's fuzzy output set on a sample grid.
+//!
+//! A ruleset's output for one target is `β(u) = S_t I(A_t, μ_t(u))`: the aggregation `S` over
+//! terms of each term scaled by its activation `A_t` (rules sharing a term share one scaled set,
+//! exact under max aggregation). Center-of-sums and centroid only need `Σ_i β(u_i)` and
+//! `Σ_i u_i β(u_i)`. These are computed in closed form where that is exact — a single term, a sum
+//! of Larsen-scaled terms, or the upper envelope of Larsen-scaled piecewise-linear terms, whose
+//! sums over the grid indices of each linear piece are arithmetic series — and by sampling
+//! otherwise. A test checks the closed forms against sampling.
+
+use crate::operators::{SNorm, TNorm};
+use crate::plan::{Grid, Term};
+
+/// `(Σ β(u_i), Σ u_i β(u_i))`.
+pub type Moments = (f64, f64);
+
+/// An active term of one target: its plan term and activation.
+#[derive(Clone, Copy, Debug)]
+pub struct Active {
+    pub term: u32,
+    pub degree: f64,
+}
+
+/// Samples `β` into `out` (length `grid.n`), overwriting it.
+pub fn sample(terms: &[Term], active: &[Active], implication: TNorm, aggregation: SNorm, out: &mut [f64]) {
+    out.fill(0.0);
+    for (k, a) in active.iter().enumerate() {
+        let samples = &terms[a.term as usize].samples;
+        if k == 0 {
+            for (o, &m) in out.iter_mut().zip(samples) {
+                *o = implication.apply(a.degree, m);
+            }
+        } else {
+            for (o, &m) in out.iter_mut().zip(samples) {
+                *o = aggregation.apply(*o, implication.apply(a.degree, m));
+            }
+        }
+    }
+}
+
+/// Moments of sampled values.
+pub fn moments_of(samples: &[f64], grid: Grid) -> Moments {
+    let (mut s0, mut s1) = (0.0, 0.0);
+    for (i, &b) in samples.iter().enumerate() {
+        s0 += b;
+        s1 += grid.point(i) * b;
+    }
+    (s0, s1)
+}
+
+/// The piecewise-linear forms of all terms of one output variable on their merged breakpoints,
+/// built once per engine: the envelope then needs no sorting and no search.
+#[derive(Clone, Debug)]
+pub struct LinearTable {
+    /// Merged breakpoints, increasing, from the universe's min to its max.
+    xs: Vec<f64>,
+    /// Grid index of the first sample at or after each breakpoint (0 first, `n` last).
+    bounds: Vec<usize>,
+    /// `values[t * xs.len() + j]`: term `t` (local) at `xs[j]`, height included.
+    values: Vec<f64>,
+}
+
+impl LinearTable {
+    /// `None` unless every term has a piecewise-linear form.
+    pub fn new(terms: &[Term], grid: Grid) -> Option<LinearTable> {
+        let forms: Vec<&Vec<(f64, f64)>> = terms.iter().map(|t| t.linear.as_ref()).collect::<Option<_>>()?;
+        let mut xs: Vec<f64> = forms.iter().flat_map(|f| f.iter().map(|p| p.0)).collect();
+        xs.sort_unstable_by(f64::total_cmp);
+        xs.dedup();
+        let last = xs.len() - 1;
+        let bounds = xs
+            .iter()
+            .enumerate()
+            .map(|(j, &x)| match j {
+                0 => 0,
+                _ if j == last => grid.n as usize,
+                _ => boundary(grid, x),
+            })
+            .collect();
+        let mut values = Vec::with_capacity(terms.len() * xs.len());
+        for f in &forms {
+            let mut cursor = 0;
+            values.extend(xs.iter().map(|&x| pl_at(f, &mut cursor, x)));
+        }
+        Some(LinearTable { xs, bounds, values })
+    }
+}
+
+/// Moments in closed form, if one is exact for these operators and terms. `first` is the
+/// variable's first term id (active terms are global ids); `table` its linear forms, if any.
+pub fn closed_form(
+    terms: &[Term],
+    first: u32,
+    table: Option<&LinearTable>,
+    active: &[Active],
+    implication: TNorm,
+    aggregation: SNorm,
+    grid: Grid,
+) -> Option<Moments> {
+    if implication != TNorm::Product {
+        return None;
+    }
+    let scaled_sum = || {
+        active.iter().fold((0.0, 0.0), |(s0, s1), a| {
+            let m = terms[a.term as usize].moments;
+            (s0 + a.degree * m.0, s1 + a.degree * m.1)
+        })
+    };
+    match (aggregation, active.len()) {
+        (_, 0) => Some((0.0, 0.0)),
+        // One scaled set, or a sum of them: linear in the terms' own moments.
+        (SNorm::Max, 1) | (SNorm::UnboundedSum, _) => Some(scaled_sum()),
+        (SNorm::Max, k) if k <= MAX_ENVELOPE => table.map(|t| envelope(t, first, active, grid)),
+        _ => None,
+    }
+}
+
+/// Index of the first grid point at or after `x`.
+fn boundary(grid: Grid, x: f64) -> usize {
+    let k = ((x - grid.start) / grid.step).ceil();
+    if k <= 0.0 { 0 } else { (k as usize).min(grid.n as usize) }
+}
+
+/// Adds `Σ (a + b u_i)` and `Σ u_i (a + b u_i)` over grid indices `k0..k1`.
+fn add_line(acc: &mut Moments, grid: Grid, k0: usize, k1: usize, a: f64, b: f64) {
+    if k1 <= k0 {
+        return;
+    }
+    let n = (k1 - k0) as f64;
+    let (k0f, k1f) = (k0 as f64, k1 as f64);
+    let si = (k0f + k1f - 1.0) * n / 2.0;
+    let sq = |k: f64| (k - 1.0) * k * (2.0 * k - 1.0) / 6.0;
+    let sii = sq(k1f) - sq(k0f);
+    // On the grid, the line is a' + b' i.
+    let a2 = a + b * grid.start;
+    let b2 = b * grid.step;
+    acc.0 += n * a2 + b2 * si;
+    acc.1 += grid.start * a2 * n + (grid.start * b2 + grid.step * a2) * si + grid.step * b2 * sii;
+}
+
+/// The value of a piecewise-linear form at `x`, with a cursor that only moves forward.
+fn pl_at(points: &[(f64, f64)], cursor: &mut usize, x: f64) -> f64 {
+    while *cursor + 2 < points.len() && points[*cursor + 1].0 <= x {
+        *cursor += 1;
+    }
+    let (x0, y0) = points[*cursor];
+    let (x1, y1) = points[*cursor + 1];
+    if x1 == x0 { y1 } else { y0 + (y1 - y0) * (x - x0) / (x1 - x0) }
+}
+
+/// Most terms an envelope handles in closed form (more fall back to sampling).
+const MAX_ENVELOPE: usize = 8;
+
+/// Moments of `max_t A_t μ_t` for piecewise-linear `μ_t`, exact: on each interval between
+/// breakpoints every line is linear; the upper envelope of the lines that are not zero there is
+/// walked from left to right, and each of its linear pieces summed in closed form.
+fn envelope(table: &LinearTable, first: u32, active: &[Active], grid: Grid) -> Moments {
+    let width = table.xs.len();
+    let mut acc: Moments = (0.0, 0.0);
+    let mut y0 = [0.0; MAX_ENVELOPE];
+    let mut slope = [0.0; MAX_ENVELOPE];
+    for j in 0..width - 1 {
+        let (x0, x1) = (table.xs[j], table.xs[j + 1]);
+        let mut k = 0;
+        for a in active {
+            let row = (a.term - first) as usize * width;
+            let (v0, v1) = (table.values[row + j], table.values[row + j + 1]);
+            if v0 == 0.0 && v1 == 0.0 {
+                continue; // linear and never negative: zero on the whole interval
+            }
+            y0[k] = a.degree * v0;
+            slope[k] = a.degree * (v1 - v0) / (x1 - x0);
+            k += 1;
+        }
+        let (k_start, k_end) = (table.bounds[j], table.bounds[j + 1]);
+        match k {
+            0 => continue,
+            1 => {
+                let b = slope[0];
+                add_line(&mut acc, grid, k_start, k_end, y0[0] - b * x0, b);
+                continue;
+            }
+            _ => {}
+        }
+        // The highest line at x0 (ties: the steeper), until a steeper line overtakes it.
+        let mut cur = 0;
+        for t in 1..k {
+            if y0[t] > y0[cur] || (y0[t] == y0[cur] && slope[t] > slope[cur]) {
+                cur = t;
+            }
+        }
+        let (mut pos, mut k0) = (x0, k_start);
+        loop {
+            let mut next = None;
+            let mut at = x1;
+            for t in 0..k {
+                if slope[t] > slope[cur] {
+                    let x = x0 + (y0[cur] - y0[t]) / (slope[t] - slope[cur]);
+                    if x > pos && x < at {
+                        at = x;
+                        next = Some(t);
+                    }
+                }
+            }
+            let b = slope[cur];
+            let a = y0[cur] - b * x0;
+            let k1 = if next.is_some() { boundary(grid, at).clamp(k0, k_end) } else { k_end };
+            add_line(&mut acc, grid, k0, k1, a, b);
+            match next {
+                Some(t) => {
+                    cur = t;
+                    pos = at;
+                    k0 = k1;
+                }
+                None => break,
+            }
+        }
+    }
+    acc
+}

@@ -1,0 +1,88 @@
+//! Unit tests of the closed forms against sampling, on random activations of real term sets.
+
+use super::sets::{self, Active};
+use crate::membership::Shape;
+use crate::operators::{SNorm, TNorm};
+use crate::plan::{Grid, Term};
+
+fn term(shape: Shape, height: f64, min: f64, max: f64, grid: Grid) -> Term {
+    let samples: Vec<f64> = (0..grid.n as usize).map(|i| height * shape.eval(grid.point(i))).collect();
+    let m0 = samples.iter().sum();
+    let m1 = samples.iter().enumerate().map(|(i, s)| grid.point(i) * s).sum();
+    let linear =
+        shape.piecewise_linear(min, max).map(|p| p.into_iter().map(|(x, y)| (x, y * height)).collect());
+    Term { name: String::new(), var: 0, shape, height, samples, linear, moments: (m0, m1) }
+}
+
+#[test]
+fn envelope_equals_sampling() {
+    let grids = [
+        Grid { start: -1.0, step: 0.01, n: 201 },         // center of sums
+        Grid { start: -1.0 + 0.005, step: 0.01, n: 200 }, // midpoints
+        Grid { start: -1.0, step: 2.0 / 6.0, n: 7 },      // coarse
+    ];
+    for grid in grids {
+        let terms = vec![
+            term(Shape::LeftShoulder { a: -1.0, b: -0.5 }, 1.0, -1.0, 1.0, grid),
+            term(Shape::Triangle { a: -1.0, b: -0.5, c: 0.0 }, 1.0, -1.0, 1.0, grid),
+            term(Shape::Triangle { a: -0.7, b: 0.1, c: 0.3 }, 0.8, -1.0, 1.0, grid),
+            term(Shape::Trapezoid { a: -0.2, b: 0.0, c: 0.4, d: 0.9 }, 1.0, -1.0, 1.0, grid),
+            term(Shape::RightShoulder { a: 0.5, b: 1.0 }, 1.0, -1.0, 1.0, grid),
+            term(
+                Shape::Points { points: vec![(-0.9, 0.0), (-0.3, 0.7), (0.2, 0.1), (0.8, 0.9)] },
+                1.0,
+                -1.0,
+                1.0,
+                grid,
+            ),
+        ];
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let table = sets::LinearTable::new(&terms, grid);
+        let mut buf = vec![0.0; grid.n as usize];
+        for _ in 0..2000 {
+            let mut active: Vec<Active> = Vec::new();
+            for t in 0..terms.len() as u32 {
+                if next() < 0.5 {
+                    let degree = if next() < 0.1 { 1.0 } else { next() };
+                    active.push(Active { term: t, degree });
+                }
+            }
+            for agg in [SNorm::Max, SNorm::UnboundedSum] {
+                let closed =
+                    sets::closed_form(&terms, 0, table.as_ref(), &active, TNorm::Product, agg, grid).unwrap();
+                sets::sample(&terms, &active, TNorm::Product, agg, &mut buf);
+                let sampled = sets::moments_of(&buf, grid);
+                let scale = sampled.0.abs().max(1.0);
+                assert!(
+                    (closed.0 - sampled.0).abs() < 1e-9 * scale,
+                    "{agg:?} {active:?}: {closed:?} vs {sampled:?}"
+                );
+                assert!(
+                    (closed.1 - sampled.1).abs() < 1e-9 * scale,
+                    "{agg:?} {active:?}: {closed:?} vs {sampled:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn no_closed_form_where_it_would_not_be_exact() {
+    let grid = Grid { start: 0.0, step: 0.1, n: 11 };
+    let terms = vec![
+        term(Shape::Gaussian { mean: 0.5, sd: 0.1 }, 1.0, 0.0, 1.0, grid),
+        term(Shape::Triangle { a: 0.0, b: 0.5, c: 1.0 }, 1.0, 0.0, 1.0, grid),
+    ];
+    let both = [Active { term: 0, degree: 0.5 }, Active { term: 1, degree: 0.5 }];
+    let table = sets::LinearTable::new(&terms, grid);
+    assert!(table.is_none(), "a gaussian has no piecewise-linear form");
+    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Product, SNorm::Max, grid).is_none());
+    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Min, SNorm::Max, grid).is_none());
+    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Product, SNorm::AlgebraicSum, grid).is_none());
+    // One scaled set is always exact, whatever its shape.
+    assert!(sets::closed_form(&terms, 0, None, &both[..1], TNorm::Product, SNorm::Max, grid).is_some());
+}

@@ -1,0 +1,251 @@
+//! The flat evaluation plan: one hierarchy, compiled for the engine.
+//!
+//! A [`Plan`] is a versioned serde document of dense arrays indexed by small integer ids:
+//! variables, terms, rulesets, behaviors (in top-down evaluation order, seed §3.4) and the state
+//! program (sensors and priorities in dependency order). Output terms are pre-sampled on their
+//! variable's defuzzification grid (exact: the discrete defuzzifiers only ever read those
+//! samples) and carry their piecewise-linear form where they have one. Operator choices are
+//! resolved (ruleset → behavior → hierarchy → default). Spans live in a side table. No AST or
+//! model type appears in it; it is the only serialisable stage output.
+
+mod compile;
+mod listing;
+
+pub use compile::{DEFAULT_RESOLUTION, compile, compile_named};
+pub use listing::listing;
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::MathExpr;
+use crate::membership::Shape;
+use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
+
+/// Bumped whenever the meaning or shape of a plan changes.
+pub const FORMAT_VERSION: u32 = 1;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    pub format_version: u32,
+    /// The hierarchy's name.
+    pub hierarchy: String,
+    pub modulation: Modulation,
+    pub variables: Vec<Variable>,
+    pub terms: Vec<Term>,
+    /// Crisp inputs, in the order `Engine::eval` takes them (variable ids).
+    pub inputs: Vec<u32>,
+    /// Motor outputs, in the order the engine reports them (variable ids).
+    pub outputs: Vec<u32>,
+    /// Sensors and priorities, each after everything it reads.
+    pub steps: Vec<Step>,
+    /// Behaviors in evaluation order: parents before children; `behaviors[0]` is the root.
+    pub behaviors: Vec<Behavior>,
+    pub rulesets: Vec<Ruleset>,
+    pub spans: SpanTable,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    Input,
+    Sensor,
+    Output,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Variable {
+    pub name: String,
+    pub role: Role,
+    pub min: f64,
+    pub max: f64,
+    /// Its terms are `terms[first_term .. first_term + term_count]`.
+    pub first_term: u32,
+    pub term_count: u32,
+    /// Outputs only: where the defuzzifier samples, and how.
+    pub output: Option<OutputSpec>,
+}
+
+/// How an output variable (motor command, DOA or priority) becomes crisp.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OutputSpec {
+    pub defuzzifier: Defuzzifier,
+    pub grid: Grid,
+    /// The value when nothing fired (0 clamped into the universe).
+    pub default: f64,
+}
+
+/// Sample points `start + i * step`, `i < n`. Center-of-sums samples both ends of the universe
+/// (seed eq. 3.22); the other defuzzifiers use fuzzylite's midpoints.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    pub start: f64,
+    pub step: f64,
+    pub n: u32,
+}
+
+impl Grid {
+    pub fn point(&self, i: usize) -> f64 {
+        self.start + i as f64 * self.step
+    }
+
+    /// Index of the sample point nearest to `x`.
+    pub fn nearest(&self, x: f64) -> usize {
+        (((x - self.start) / self.step).round().max(0.0) as usize).min(self.n as usize - 1)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Term {
+    pub name: String,
+    pub var: u32,
+    pub shape: Shape,
+    pub height: f64,
+    /// Output terms: the height-scaled membership at every grid point.
+    pub samples: Vec<f64>,
+    /// Output terms: the height-scaled continuous piecewise-linear form over the universe.
+    pub linear: Option<Vec<(f64, f64)>>,
+    /// Output terms: `Σ μ(u_i)` and `Σ u_i μ(u_i)` over the grid.
+    pub moments: (f64, f64),
+}
+
+impl Term {
+    /// Height-scaled membership of a crisp value.
+    pub fn membership(&self, x: f64) -> f64 {
+        self.height * self.shape.eval(x)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "step", rename_all = "snake_case")]
+pub enum Step {
+    /// `values[var] = expr` (leaves: plan variable ids and plan behavior ids), clamped.
+    Sensor { var: u32, expr: MathExpr },
+    /// `priorities[behavior] = defuzzified ruleset`.
+    Priority { behavior: u32, ruleset: u32 },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum BehaviorKind {
+    Primitive,
+    Composite {
+        /// The level it runs at.
+        level: String,
+        /// The DOA variable its consequents use.
+        doa: u32,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Behavior {
+    pub name: String,
+    pub kind: BehaviorKind,
+    /// Its fuzzy ruleset. (A non-fuzzy policy attached to the engine replaces it.)
+    pub ruleset: u32,
+    /// Motor outputs (primitives) or children (composites) — the ruleset's target slots.
+    pub targets: Vec<Target>,
+    pub threshold: f64,
+    /// Its priority ruleset, if it has one.
+    pub priority: Option<u32>,
+    pub parents: Vec<u32>,
+}
+
+/// What a ruleset assigns: slot `i` of a ruleset is `targets[i]` of its owner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "target", rename_all = "snake_case")]
+pub enum Target {
+    /// An output variable (motor command or priority).
+    Output { var: u32 },
+    /// A child behavior's DOA.
+    Child { behavior: u32 },
+}
+
+/// Operator choices after inheritance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Operators {
+    pub conjunction: TNorm,
+    pub disjunction: SNorm,
+    pub implication: TNorm,
+    pub aggregation: SNorm,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ruleset {
+    /// The behavior it belongs to.
+    pub behavior: u32,
+    pub purpose: Purpose,
+    pub operators: Operators,
+    /// The variable of each target slot's terms (output var, DOA var or priority var).
+    pub slot_vars: Vec<u32>,
+    pub rules: Vec<Rule>,
+    /// Deepest stack the antecedent programs need.
+    pub stack_depth: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Purpose {
+    /// Motor outputs of a primitive, or the DOAs a composite gives its children.
+    Behavior,
+    /// A behavior's adaptive priority (one slot).
+    Priority,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rule {
+    /// The antecedent in postfix.
+    pub program: Vec<Op>,
+    pub weight: f64,
+    pub consequents: Vec<Consequent>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "op", rename_all = "snake_case")]
+pub enum Op {
+    /// Push the membership of a state term.
+    Term {
+        term: u32,
+    },
+    /// Apply a hedge to the top of the stack (`not` is the hedge `not`).
+    Hedge {
+        hedge: Hedge,
+    },
+    And,
+    Or,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Consequent {
+    /// Index into the ruleset's slots.
+    pub slot: u32,
+    /// Global term id (a term of `slot_vars[slot]`).
+    pub term: u32,
+    pub hedges: Vec<Hedge>,
+}
+
+/// Where plan items came from: `file:line:column` per item.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SpanTable {
+    pub variables: Vec<String>,
+    pub behaviors: Vec<String>,
+    /// Per ruleset, per rule.
+    pub rules: Vec<Vec<String>>,
+}
+
+impl Plan {
+    pub fn var(&self, id: u32) -> &Variable {
+        &self.variables[id as usize]
+    }
+
+    pub fn terms_of(&self, var: u32) -> &[Term] {
+        let v = self.var(var);
+        &self.terms[v.first_term as usize..(v.first_term + v.term_count) as usize]
+    }
+
+    pub fn behavior_named(&self, name: &str) -> Option<u32> {
+        self.behaviors.iter().position(|b| b.name == name).map(|i| i as u32)
+    }
+
+    pub fn input_named(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|v| self.var(*v).name == name)
+    }
+}

@@ -1,0 +1,121 @@
+//! Plans: the listing of every example's compiled plan is snapshot-tested (reviewed with
+//! `cargo insta review`), plans round-trip through JSON, and engine properties hold on every
+//! example: outputs inside their universes, DOAs in [0, 1], the same inputs give the same bits.
+
+use fzb::engine::Engine;
+use fzb::plan::Plan;
+use proptest::prelude::*;
+
+fn example_plans() -> Vec<(String, Plan)> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .map(|n| {
+            let path = format!("examples/{n}.fzb");
+            let files =
+                fzb::MemoryFiles::default().with(&path, std::fs::read(format!("{dir}/{n}.fzb")).unwrap());
+            let checked = fzb::check(&path, &files);
+            let model = checked.model.expect("examples check clean");
+            (n, fzb::plan::compile_named(&model, &checked.sources, None).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn plan_listings() {
+    for (name, plan) in example_plans() {
+        insta::assert_snapshot!(format!("plan_{name}"), fzb::plan::listing(&plan));
+    }
+}
+
+#[test]
+fn plans_round_trip_through_json() {
+    for (name, plan) in example_plans() {
+        let json = serde_json::to_string(&plan).unwrap();
+        let back: Plan = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, plan, "{name}");
+    }
+}
+
+#[test]
+fn three_level_examples_show_the_modulation_difference() {
+    // Seed §3.3: in `extended` mode a grandchild's DOA is scaled by its parent composite's DOA
+    // (one parent: α′ = α_p · α_c, eq. 3.23); in `original` mode it is not.
+    for (name, plan) in example_plans() {
+        let Some(flocking) = plan.behavior_named("flocking").filter(|_| name.starts_with("flocking_ca"))
+        else {
+            continue;
+        };
+        let mut ext = Engine::new(plan.clone());
+        let mut orig_plan = plan.clone();
+        orig_plan.modulation = fzb::operators::Modulation::Original;
+        let mut orig = Engine::new(orig_plan);
+        let alignment = plan.behavior_named("alignment").unwrap() as usize;
+        let mut differed = 0;
+        for k in 0..200 {
+            let inputs: Vec<f64> = plan
+                .inputs
+                .iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let var = plan.var(*v);
+                    let t = ((k * 7919 + i * 104729) % 1000) as f64 / 999.0;
+                    var.min + t * (var.max - var.min)
+                })
+                .collect();
+            ext.eval(&inputs).unwrap();
+            orig.eval(&inputs).unwrap();
+            let (fe, fo) = (ext.doas()[flocking as usize], orig.doas()[flocking as usize]);
+            let threshold = plan.behaviors[flocking as usize].threshold;
+            if fe >= threshold && fe > 0.0 && fo >= threshold && fo > 0.0 {
+                let want = orig.doas()[alignment] * fe;
+                assert!(
+                    (ext.doas()[alignment] - want).abs() < 1e-9,
+                    "{name}: {} vs {want}",
+                    ext.doas()[alignment]
+                );
+                if (ext.doas()[alignment] - orig.doas()[alignment]).abs() > 1e-3 {
+                    differed += 1;
+                }
+            }
+        }
+        assert!(differed > 20, "{name}: the modes differed in only {differed} of 200 states");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn outputs_stay_in_universes_and_doas_in_unit_interval(
+        which in 0usize..8,
+        unit in proptest::collection::vec(-0.2f64..1.2, 16),
+    ) {
+        let plans = example_plans();
+        let (name, plan) = &plans[which % plans.len()];
+        let inputs: Vec<f64> = plan.inputs.iter().enumerate().map(|(i, v)| {
+            let var = plan.var(*v);
+            var.min + unit[i % unit.len()] * (var.max - var.min)
+        }).collect();
+        let mut e = Engine::new(plan.clone());
+        e.eval(&inputs).unwrap();
+        for (v, x) in plan.outputs.iter().zip(e.outputs()) {
+            let var = plan.var(*v);
+            prop_assert!(x.is_finite() && *x >= var.min && *x <= var.max, "{name}: {} = {x}", var.name);
+        }
+        for d in e.doas() {
+            prop_assert!((0.0..=1.0).contains(d), "{name}: DOA {d}");
+        }
+        let first: Vec<u64> = e.outputs().iter().map(|x| x.to_bits()).collect();
+        let mut again = Engine::new(plan.clone());
+        again.eval(&inputs).unwrap();
+        e.eval(&inputs).unwrap();
+        prop_assert_eq!(&first, &again.outputs().iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        prop_assert_eq!(&first, &e.outputs().iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    }
+}
