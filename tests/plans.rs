@@ -7,6 +7,11 @@ use fzb::plan::Plan;
 use proptest::prelude::*;
 
 fn example_plans() -> Vec<(String, Plan)> {
+    static PLANS: std::sync::OnceLock<Vec<(String, Plan)>> = std::sync::OnceLock::new();
+    PLANS.get_or_init(compile_examples).clone()
+}
+
+fn compile_examples() -> Vec<(String, Plan)> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -37,6 +42,7 @@ fn plan_listings() {
 fn plans_round_trip_through_json() {
     for (name, plan) in example_plans() {
         let json = serde_json::to_string(&plan).unwrap();
+        plan.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
         let back: Plan = serde_json::from_str(&json).unwrap();
         assert_eq!(back, plan, "{name}");
     }

@@ -30,7 +30,7 @@ pub struct EvalArgs {
     /// Evaluate every row of a CSV file (header: input names); writes inputs then outputs.
     #[arg(long, value_name = "IN.csv")]
     csv: Option<String>,
-    /// Where `--csv` writes (default: standard output).
+    /// Write the results here instead of standard output.
     #[arg(short, long)]
     output: Option<String>,
     /// Print the crisp inputs, one per line: `NAME MIN MAX`.
@@ -51,6 +51,17 @@ fn read_plan(args: &EvalArgs) -> Result<Plan, ExitCode> {
                 "`{}` is plan format {}, this fzb reads format {FORMAT_VERSION}; recompile it",
                 args.file, plan.format_version
             )));
+        }
+        if let Err(e) = plan.validate() {
+            return Err(fail(format!("`{}`: {e}; recompile it", args.file)));
+        }
+        if let Some(h) = &args.hierarchy {
+            if *h != plan.hierarchy {
+                return Err(fail(format!(
+                    "`{}` is a plan of hierarchy `{}`, not `{h}`",
+                    args.file, plan.hierarchy
+                )));
+            }
         }
         return Ok(plan);
     }
@@ -147,8 +158,7 @@ fn single(engine: &mut Engine, args: &EvalArgs) -> ExitCode {
         if let Some(t) = &trace {
             value["trace"] = trace_json(plan, t);
         }
-        println!("{value}");
-        return ExitCode::SUCCESS;
+        return write_out(args.output.as_deref(), &format!("{value}\n"));
     }
     let mut text = String::new();
     let section = |text: &mut String, title: &str, pairs: &[(&str, f64)]| {
@@ -166,8 +176,7 @@ fn single(engine: &mut Engine, args: &EvalArgs) -> ExitCode {
     if let Some(t) = &trace {
         text.push_str(&trace_text(plan, t));
     }
-    print!("{text}");
-    ExitCode::SUCCESS
+    write_out(args.output.as_deref(), &text)
 }
 
 fn trace_json(plan: &Plan, t: &Trace) -> serde_json::Value {

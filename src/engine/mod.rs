@@ -96,6 +96,82 @@ impl Acc {
     }
 }
 
+/// An antecedent in the shape most rules have, evaluated without the stack machine.
+#[derive(Clone, Copy, Debug)]
+enum Fast {
+    One(u32),
+    And2(u32, u32),
+    Or2(u32, u32),
+    /// Any other program: run `plan.rulesets[r].rules[k].program`.
+    Program,
+}
+
+/// A rule as the engine runs it.
+#[derive(Clone, Debug)]
+struct FastRule {
+    fast: Fast,
+    weight: f64,
+    /// Some consequent has a hedge (a rule that did not fire may still assign).
+    hedged: bool,
+    /// Per consequent: the activation cell (`slot * width + local term`), slot and term.
+    cells: Vec<(u32, u32, u32)>,
+}
+
+/// A ruleset's rules, grouped by a guard term: a term whose zero membership makes the rule's
+/// activation zero (the term of `x is T`, either term of `x is T and y is U`, for any t-norm).
+/// Only groups whose guard is non-zero are evaluated: in a strong partition, most are not.
+#[derive(Clone, Debug, Default)]
+struct FastRuleset {
+    rules: Vec<FastRule>,
+    groups: Vec<(u32, Vec<u32>)>,
+    /// Rules without a guard (disjunctions, negations, hedges, consequent hedges).
+    always: Vec<u32>,
+}
+
+impl FastRuleset {
+    fn new(rs: &crate::plan::Ruleset, plan: &Plan, width: usize) -> FastRuleset {
+        let mut out = FastRuleset::default();
+        for (k, r) in rs.rules.iter().enumerate() {
+            let rule = FastRule {
+                fast: fast_form(&r.program),
+                weight: r.weight,
+                hedged: r.consequents.iter().any(|c| !c.hedges.is_empty()),
+                cells: r
+                    .consequents
+                    .iter()
+                    .map(|c| {
+                        let local = c.term - plan.var(rs.slot_vars[c.slot as usize]).first_term;
+                        (c.slot * width as u32 + local, c.slot, c.term)
+                    })
+                    .collect(),
+            };
+            let guard = match rule.fast {
+                _ if rule.hedged => None,
+                Fast::One(t) | Fast::And2(t, _) => Some(t),
+                _ => None,
+            };
+            match guard {
+                Some(t) => match out.groups.iter_mut().find(|(g, _)| *g == t) {
+                    Some((_, ks)) => ks.push(k as u32),
+                    None => out.groups.push((t, vec![k as u32])),
+                },
+                None => out.always.push(k as u32),
+            }
+            out.rules.push(rule);
+        }
+        out
+    }
+}
+
+fn fast_form(program: &[Op]) -> Fast {
+    match *program {
+        [Op::Term { term }] => Fast::One(term),
+        [Op::Term { term: a }, Op::Term { term: b }, Op::And] => Fast::And2(a, b),
+        [Op::Term { term: a }, Op::Term { term: b }, Op::Or] => Fast::Or2(a, b),
+        _ => Fast::Program,
+    }
+}
+
 /// One recorded evaluation (`Engine::eval_traced`).
 #[derive(Clone, Debug, Default)]
 pub struct Trace {
@@ -126,6 +202,8 @@ pub struct Engine {
     priorities: Vec<f64>,
     outputs: Vec<f64>,
     set_buf: Vec<f64>,
+    /// Per ruleset, its rules in engine form.
+    fast: Vec<FastRuleset>,
     /// Per variable: the merged piecewise-linear forms of its terms (outputs only).
     tables: Vec<Option<sets::LinearTable>>,
     crisp: Vec<f64>,
@@ -208,6 +286,7 @@ impl Engine {
             priorities: vec![f64::NAN; n_b],
             outputs: vec![0.0; plan.outputs.len()],
             set_buf: vec![0.0; max_n],
+            fast: plan.rulesets.iter().map(|rs| FastRuleset::new(rs, &plan, width.max(1))).collect(),
             tables: (0..plan.variables.len() as u32)
                 .map(|v| {
                     plan.var(v).output.as_ref().and_then(|o| sets::LinearTable::new(plan.terms_of(v), o.grid))
@@ -291,8 +370,10 @@ impl Engine {
         for (a, s) in self.var_acc.iter_mut().zip(kept) {
             a.samples = s;
         }
+        // The recorded sets come from sampling; the results reported are those of a plain
+        // evaluation (closed forms may differ from sampling in the last bit).
         self.force_sampled = saved;
-        result.map(|_| trace)
+        result.and_then(|_| self.eval(inputs)).map(|_| trace)
     }
 
     /// Evaluates the plan on `inputs` (in `plan().inputs` order).
@@ -430,36 +511,48 @@ impl Engine {
         self.pairs.clear();
         let general = ops.aggregation != SNorm::Max
             && !(ops.aggregation == SNorm::UnboundedSum && ops.implication == TNorm::Product);
-        for (k, rule) in rs.rules.iter().enumerate() {
-            let a = rule.weight
-                * eval_program(&rule.program, &self.mu, &mut self.stack, ops.conjunction, ops.disjunction);
-            if let Some(t) = &mut self.trace {
-                if t.activations[r as usize].len() < rs.rules.len() {
-                    t.activations[r as usize].resize(rs.rules.len(), 0.0);
+        let fast = &self.fast[r as usize];
+        if let Some(t) = &mut self.trace {
+            t.activations[r as usize] = vec![0.0; rs.rules.len()];
+        }
+        let guarded = fast.groups.iter().filter(|(g, _)| self.mu[*g as usize] > 0.0).flat_map(|(_, ks)| ks);
+        for &k in guarded.chain(&fast.always) {
+            let rule = &fast.rules[k as usize];
+            let k = k as usize;
+            let mu = &self.mu;
+            let value = match rule.fast {
+                Fast::One(t) => mu[t as usize],
+                Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
+                Fast::Or2(a, b) => ops.disjunction.apply(mu[a as usize], mu[b as usize]),
+                Fast::Program => {
+                    eval_program(&rs.rules[k].program, mu, &mut self.stack, ops.conjunction, ops.disjunction)
                 }
+            };
+            let a = rule.weight * value;
+            if let Some(t) = &mut self.trace {
                 t.activations[r as usize][k] = a;
             }
-            if a <= 0.0 && rule.consequents.iter().all(|c| c.hedges.is_empty()) {
+            if a <= 0.0 && !rule.hedged {
                 continue; // hedges aside, a rule that did not fire adds nothing
             }
-            for c in &rule.consequents {
+            for (i, &(cell, slot, term)) in rule.cells.iter().enumerate() {
                 let mut d = a;
-                for h in c.hedges.iter().rev() {
-                    d = h.apply(d);
+                if rule.hedged {
+                    for h in rs.rules[k].consequents[i].hedges.iter().rev() {
+                        d = h.apply(d);
+                    }
                 }
                 if d <= 0.0 {
                     continue;
                 }
                 if general {
                     // Other s-norms do not distribute over scaled sets: keep every activation.
-                    self.pairs.push((c.slot, Active { term: c.term, degree: d }));
+                    self.pairs.push((slot, Active { term, degree: d }));
                     continue;
                 }
                 // Rules sharing a term share one scaled set: exact for max aggregation (any
                 // t-norm implication is monotone) and for sums under Larsen's product.
-                let var = self.plan.var(rs.slot_vars[c.slot as usize]);
-                let local = (c.term - var.first_term) as usize;
-                let cell = &mut self.act[c.slot as usize * width + local];
+                let cell = &mut self.act[cell as usize];
                 *cell = if ops.aggregation == SNorm::Max { cell.max(d) } else { *cell + d };
             }
         }
@@ -514,10 +607,11 @@ impl Engine {
             None
         } else {
             let table = self.tables[var as usize].as_ref();
+            let degrees = &self.act[slot * self.width..slot * self.width + v.term_count as usize];
             sets::closed_form(
                 &self.plan.terms,
-                first,
                 table,
+                degrees,
                 &self.active,
                 ops.implication,
                 ops.aggregation,

@@ -49,7 +49,8 @@ pub fn moments_of(samples: &[f64], grid: Grid) -> Moments {
 }
 
 /// The piecewise-linear forms of all terms of one output variable on their merged breakpoints,
-/// built once per engine: the envelope then needs no sorting and no search.
+/// built once per engine, with prefix sums of the grid: the envelope then needs no sorting, no
+/// search, and O(1) work per linear piece.
 #[derive(Clone, Debug)]
 pub struct LinearTable {
     /// Merged breakpoints, increasing, from the universe's min to its max.
@@ -58,11 +59,19 @@ pub struct LinearTable {
     bounds: Vec<usize>,
     /// `values[t * xs.len() + j]`: term `t` (local) at `xs[j]`, height included.
     values: Vec<f64>,
+    /// Per interval `j`: the local terms not identically zero on it.
+    nonzero: Vec<Vec<u8>>,
+    /// `p1[k] = Σ_{i<k} u_i`, `p2[k] = Σ_{i<k} u_i²`.
+    p1: Vec<f64>,
+    p2: Vec<f64>,
 }
 
 impl LinearTable {
-    /// `None` unless every term has a piecewise-linear form.
+    /// `None` unless every term has a piecewise-linear form (and there are at most 255).
     pub fn new(terms: &[Term], grid: Grid) -> Option<LinearTable> {
+        if terms.len() > u8::MAX as usize {
+            return None;
+        }
         let forms: Vec<&Vec<(f64, f64)>> = terms.iter().map(|t| t.linear.as_ref()).collect::<Option<_>>()?;
         let mut xs: Vec<f64> = forms.iter().flat_map(|f| f.iter().map(|p| p.0)).collect();
         xs.sort_unstable_by(f64::total_cmp);
@@ -82,16 +91,41 @@ impl LinearTable {
             let mut cursor = 0;
             values.extend(xs.iter().map(|&x| pl_at(f, &mut cursor, x)));
         }
-        Some(LinearTable { xs, bounds, values })
+        let width = xs.len();
+        let nonzero = (0..last)
+            .map(|j| {
+                (0..terms.len())
+                    .filter(|t| values[t * width + j] != 0.0 || values[t * width + j + 1] != 0.0)
+                    .map(|t| t as u8)
+                    .collect()
+            })
+            .collect();
+        let (mut p1, mut p2) = (vec![0.0; grid.n as usize + 1], vec![0.0; grid.n as usize + 1]);
+        for i in 0..grid.n as usize {
+            let u = grid.point(i);
+            p1[i + 1] = p1[i] + u;
+            p2[i + 1] = p2[i] + u * u;
+        }
+        Some(LinearTable { xs, bounds, values, nonzero, p1, p2 })
+    }
+
+    /// Adds `Σ (a + b u_i)` and `Σ u_i (a + b u_i)` over grid indices `k0..k1`.
+    fn add_line(&self, acc: &mut Moments, k0: usize, k1: usize, a: f64, b: f64) {
+        if k1 > k0 {
+            let (c0, c1, c2) = ((k1 - k0) as f64, self.p1[k1] - self.p1[k0], self.p2[k1] - self.p2[k0]);
+            acc.0 += a * c0 + b * c1;
+            acc.1 += a * c1 + b * c2;
+        }
     }
 }
 
-/// Moments in closed form, if one is exact for these operators and terms. `first` is the
-/// variable's first term id (active terms are global ids); `table` its linear forms, if any.
+/// Moments in closed form, if one is exact for these operators and terms. `degrees` holds the
+/// activation of each local term of the variable (0 when inactive); `active` lists the active
+/// ones; `table` holds the variable's linear forms, if any.
 pub fn closed_form(
     terms: &[Term],
-    first: u32,
     table: Option<&LinearTable>,
+    degrees: &[f64],
     active: &[Active],
     implication: TNorm,
     aggregation: SNorm,
@@ -110,7 +144,7 @@ pub fn closed_form(
         (_, 0) => Some((0.0, 0.0)),
         // One scaled set, or a sum of them: linear in the terms' own moments.
         (SNorm::Max, 1) | (SNorm::UnboundedSum, _) => Some(scaled_sum()),
-        (SNorm::Max, k) if k <= MAX_ENVELOPE => table.map(|t| envelope(t, first, active, grid)),
+        (SNorm::Max, k) if k <= MAX_ENVELOPE => table.map(|t| envelope(t, degrees, grid)),
         _ => None,
     }
 }
@@ -119,23 +153,6 @@ pub fn closed_form(
 fn boundary(grid: Grid, x: f64) -> usize {
     let k = ((x - grid.start) / grid.step).ceil();
     if k <= 0.0 { 0 } else { (k as usize).min(grid.n as usize) }
-}
-
-/// Adds `Σ (a + b u_i)` and `Σ u_i (a + b u_i)` over grid indices `k0..k1`.
-fn add_line(acc: &mut Moments, grid: Grid, k0: usize, k1: usize, a: f64, b: f64) {
-    if k1 <= k0 {
-        return;
-    }
-    let n = (k1 - k0) as f64;
-    let (k0f, k1f) = (k0 as f64, k1 as f64);
-    let si = (k0f + k1f - 1.0) * n / 2.0;
-    let sq = |k: f64| (k - 1.0) * k * (2.0 * k - 1.0) / 6.0;
-    let sii = sq(k1f) - sq(k0f);
-    // On the grid, the line is a' + b' i.
-    let a2 = a + b * grid.start;
-    let b2 = b * grid.step;
-    acc.0 += n * a2 + b2 * si;
-    acc.1 += grid.start * a2 * n + (grid.start * b2 + grid.step * a2) * si + grid.step * b2 * sii;
 }
 
 /// The value of a piecewise-linear form at `x`, with a cursor that only moves forward.
@@ -154,30 +171,30 @@ const MAX_ENVELOPE: usize = 8;
 /// Moments of `max_t A_t μ_t` for piecewise-linear `μ_t`, exact: on each interval between
 /// breakpoints every line is linear; the upper envelope of the lines that are not zero there is
 /// walked from left to right, and each of its linear pieces summed in closed form.
-fn envelope(table: &LinearTable, first: u32, active: &[Active], grid: Grid) -> Moments {
+fn envelope(table: &LinearTable, degrees: &[f64], grid: Grid) -> Moments {
     let width = table.xs.len();
     let mut acc: Moments = (0.0, 0.0);
     let mut y0 = [0.0; MAX_ENVELOPE];
     let mut slope = [0.0; MAX_ENVELOPE];
-    for j in 0..width - 1 {
+    for (j, terms) in table.nonzero.iter().enumerate() {
         let (x0, x1) = (table.xs[j], table.xs[j + 1]);
         let mut k = 0;
-        for a in active {
-            let row = (a.term - first) as usize * width;
-            let (v0, v1) = (table.values[row + j], table.values[row + j + 1]);
-            if v0 == 0.0 && v1 == 0.0 {
-                continue; // linear and never negative: zero on the whole interval
+        for &t in terms {
+            let d = degrees[t as usize];
+            if d > 0.0 && k < MAX_ENVELOPE {
+                let row = t as usize * width;
+                let (v0, v1) = (table.values[row + j], table.values[row + j + 1]);
+                y0[k] = d * v0;
+                slope[k] = d * (v1 - v0) / (x1 - x0);
+                k += 1;
             }
-            y0[k] = a.degree * v0;
-            slope[k] = a.degree * (v1 - v0) / (x1 - x0);
-            k += 1;
         }
         let (k_start, k_end) = (table.bounds[j], table.bounds[j + 1]);
         match k {
             0 => continue,
             1 => {
                 let b = slope[0];
-                add_line(&mut acc, grid, k_start, k_end, y0[0] - b * x0, b);
+                table.add_line(&mut acc, k_start, k_end, y0[0] - b * x0, b);
                 continue;
             }
             _ => {}
@@ -205,7 +222,7 @@ fn envelope(table: &LinearTable, first: u32, active: &[Active], grid: Grid) -> M
             let b = slope[cur];
             let a = y0[cur] - b * x0;
             let k1 = if next.is_some() { boundary(grid, at).clamp(k0, k_end) } else { k_end };
-            add_line(&mut acc, grid, k0, k1, a, b);
+            table.add_line(&mut acc, k0, k1, a, b);
             match next {
                 Some(t) => {
                     cur = t;

@@ -52,8 +52,13 @@ fn envelope_equals_sampling() {
                 }
             }
             for agg in [SNorm::Max, SNorm::UnboundedSum] {
+                let mut degrees = vec![0.0; terms.len()];
+                for a in &active {
+                    degrees[a.term as usize] = a.degree;
+                }
                 let closed =
-                    sets::closed_form(&terms, 0, table.as_ref(), &active, TNorm::Product, agg, grid).unwrap();
+                    sets::closed_form(&terms, table.as_ref(), &degrees, &active, TNorm::Product, agg, grid)
+                        .unwrap();
                 sets::sample(&terms, &active, TNorm::Product, agg, &mut buf);
                 let sampled = sets::moments_of(&buf, grid);
                 let scale = sampled.0.abs().max(1.0);
@@ -80,9 +85,14 @@ fn no_closed_form_where_it_would_not_be_exact() {
     let both = [Active { term: 0, degree: 0.5 }, Active { term: 1, degree: 0.5 }];
     let table = sets::LinearTable::new(&terms, grid);
     assert!(table.is_none(), "a gaussian has no piecewise-linear form");
-    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Product, SNorm::Max, grid).is_none());
-    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Min, SNorm::Max, grid).is_none());
-    assert!(sets::closed_form(&terms, 0, None, &both, TNorm::Product, SNorm::AlgebraicSum, grid).is_none());
+    assert!(sets::closed_form(&terms, None, &[0.5, 0.5], &both, TNorm::Product, SNorm::Max, grid).is_none());
+    assert!(sets::closed_form(&terms, None, &[0.5, 0.5], &both, TNorm::Min, SNorm::Max, grid).is_none());
+    assert!(
+        sets::closed_form(&terms, None, &[0.5, 0.5], &both, TNorm::Product, SNorm::AlgebraicSum, grid)
+            .is_none()
+    );
     // One scaled set is always exact, whatever its shape.
-    assert!(sets::closed_form(&terms, 0, None, &both[..1], TNorm::Product, SNorm::Max, grid).is_some());
+    assert!(
+        sets::closed_form(&terms, None, &[0.5, 0.0], &both[..1], TNorm::Product, SNorm::Max, grid).is_some()
+    );
 }

@@ -101,16 +101,7 @@ impl Compiler<'_> {
                     VarKind::Sensor(_) => Role::Sensor,
                     VarKind::Output => Role::Output,
                 };
-                self.plan.variables.push(Variable {
-                    name: v.name.clone(),
-                    role,
-                    min: v.min,
-                    max: v.max,
-                    first_term: 0,
-                    term_count: v.terms.len() as u32,
-                    output: None,
-                });
-                self.plan.spans.variables.push(self.loc(v.span));
+                self.push_variable(v, v.name.clone(), role);
                 if role == Role::Input {
                     self.plan.inputs.push(plan_id);
                 }
@@ -318,10 +309,17 @@ impl Compiler<'_> {
     /// priority ruleset gets its own copy of the priority variable, `priority@behavior`.
     fn priority_variable(&mut self, model_var: VarId, behavior: &str) -> u32 {
         let v = self.model.var(model_var);
+        let id = self.push_variable(v, format!("{}@{behavior}", v.name), Role::Output);
+        self.copies.push((id, model_var));
+        id
+    }
+
+    /// Appends a plan variable for a model variable (terms and output spec come later).
+    fn push_variable(&mut self, v: &model::Variable, name: String, role: Role) -> u32 {
         let id = self.plan.variables.len() as u32;
         self.plan.variables.push(Variable {
-            name: format!("{}@{behavior}", v.name),
-            role: Role::Output,
+            name,
+            role,
             min: v.min,
             max: v.max,
             first_term: 0,
@@ -329,7 +327,6 @@ impl Compiler<'_> {
             output: None,
         });
         self.plan.spans.variables.push(self.loc(v.span));
-        self.copies.push((id, model_var));
         id
     }
 

@@ -232,6 +232,163 @@ pub struct SpanTable {
 }
 
 impl Plan {
+    /// Checks every index and size a plan read from a file could get wrong, so the engine can
+    /// trust it. Compiled plans always pass.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.format_version != FORMAT_VERSION {
+            return Err(format!("plan format {} (this fzb reads {FORMAT_VERSION})", self.format_version));
+        }
+        let (nv, nt, nb, nr) =
+            (self.variables.len(), self.terms.len(), self.behaviors.len(), self.rulesets.len());
+        let bad = |what: &str| Err(format!("the plan is corrupt: {what}"));
+        let var_ok = |v: u32| (v as usize) < nv;
+        let mut next_term = 0u32;
+        for (i, v) in self.variables.iter().enumerate() {
+            if v.first_term != next_term || (v.first_term + v.term_count) as usize > nt || v.term_count == 0 {
+                return bad(&format!("terms of variable {i}"));
+            }
+            next_term += v.term_count;
+            if v.min >= v.max || v.min.is_nan() || !v.min.is_finite() || !v.max.is_finite() {
+                return bad(&format!("universe of variable {i}"));
+            }
+            if let Some(o) = &v.output {
+                if o.grid.n < 2 || !o.grid.step.is_finite() || o.grid.step <= 0.0 {
+                    return bad(&format!("grid of variable {i}"));
+                }
+                if self.terms_of(i as u32).iter().any(|t| t.samples.len() != o.grid.n as usize) {
+                    return bad(&format!("samples of variable {i}"));
+                }
+            } else if v.role == Role::Output {
+                return bad(&format!("output variable {i} has no output spec"));
+            }
+        }
+        if next_term as usize != nt
+            || self.terms.iter().enumerate().any(|(i, t)| {
+                !var_ok(t.var) || {
+                    let v = &self.variables[t.var as usize];
+                    i < v.first_term as usize || i >= (v.first_term + v.term_count) as usize
+                }
+            })
+        {
+            return bad("term table");
+        }
+        if self.inputs.iter().any(|v| !var_ok(*v) || self.variables[*v as usize].role != Role::Input)
+            || self.outputs.iter().any(|v| !var_ok(*v) || self.variables[*v as usize].output.is_none())
+        {
+            return bad("inputs or outputs");
+        }
+        if self.behaviors.is_empty() {
+            return bad("no behaviors");
+        }
+        for (i, b) in self.behaviors.iter().enumerate() {
+            if b.ruleset as usize >= nr
+                || b.priority.is_some_and(|p| p as usize >= nr)
+                || b.parents.iter().any(|p| *p as usize >= i)
+            {
+                return bad(&format!("behavior {i}"));
+            }
+            for t in &b.targets {
+                let ok = match *t {
+                    Target::Output { var } => var_ok(var) && self.variables[var as usize].output.is_some(),
+                    Target::Child { behavior } => (behavior as usize) < nb && behavior as usize > i,
+                };
+                if !ok {
+                    return bad(&format!("targets of behavior {i}"));
+                }
+            }
+            if let BehaviorKind::Composite { doa, .. } = b.kind {
+                if !var_ok(doa) || self.variables[doa as usize].output.is_none() {
+                    return bad(&format!("DOA variable of behavior {i}"));
+                }
+            }
+        }
+        for (i, r) in self.rulesets.iter().enumerate() {
+            let owner = self
+                .behaviors
+                .get(r.behavior as usize)
+                .ok_or(format!("the plan is corrupt: owner of ruleset {i}"))?;
+            let slots = match r.purpose {
+                Purpose::Priority => 1,
+                Purpose::Behavior => owner.targets.len(),
+            };
+            if r.slot_vars.len() != slots
+                || r.slot_vars.iter().any(|v| !var_ok(*v) || self.variables[*v as usize].output.is_none())
+            {
+                return bad(&format!("slots of ruleset {i}"));
+            }
+            for rule in &r.rules {
+                let mut depth: i64 = 0;
+                let mut deepest = 0;
+                for op in &rule.program {
+                    match op {
+                        Op::Term { term } => {
+                            let ok = (*term as usize) < nt
+                                && self.variables[self.terms[*term as usize].var as usize].output.is_none();
+                            if !ok {
+                                return bad(&format!("antecedent term in ruleset {i}"));
+                            }
+                            depth += 1;
+                            deepest = deepest.max(depth);
+                        }
+                        Op::Hedge { .. } if depth < 1 => return bad(&format!("antecedent in ruleset {i}")),
+                        Op::Hedge { .. } => {}
+                        Op::And | Op::Or => {
+                            if depth < 2 {
+                                return bad(&format!("antecedent in ruleset {i}"));
+                            }
+                            depth -= 1;
+                        }
+                    }
+                }
+                if depth != 1 || deepest > r.stack_depth as i64 {
+                    return bad(&format!("antecedent in ruleset {i}"));
+                }
+                for c in &rule.consequents {
+                    let Some(&var) = r.slot_vars.get(c.slot as usize) else {
+                        return bad(&format!("consequent slot in ruleset {i}"));
+                    };
+                    let v = &self.variables[var as usize];
+                    if c.term < v.first_term || c.term >= v.first_term + v.term_count {
+                        return bad(&format!("consequent term in ruleset {i}"));
+                    }
+                }
+            }
+        }
+        for s in &self.steps {
+            let ok = match s {
+                Step::Sensor { var, expr } => {
+                    let mut leaves = Vec::new();
+                    expr.leaves(&mut leaves);
+                    var_ok(*var)
+                        && self.variables[*var as usize].role == Role::Sensor
+                        && leaves.iter().all(|l| match l {
+                            crate::math::Leaf::Var(v) => var_ok(*v),
+                            crate::math::Leaf::Priority(b) => (*b as usize) < nb,
+                            crate::math::Leaf::X => false,
+                        })
+                }
+                Step::Priority { behavior, ruleset } => {
+                    (*behavior as usize) < nb
+                        && (*ruleset as usize) < nr
+                        && self.rulesets[*ruleset as usize].purpose == Purpose::Priority
+                }
+            };
+            if !ok {
+                return bad("state program");
+            }
+        }
+        if self.spans.rules.len() != nr
+            || self.spans.behaviors.len() != nb
+            || self.spans.variables.len() != nv
+        {
+            return bad("span table");
+        }
+        if self.spans.rules.iter().zip(&self.rulesets).any(|(s, r)| s.len() != r.rules.len()) {
+            return bad("span table");
+        }
+        Ok(())
+    }
+
     pub fn var(&self, id: u32) -> &Variable {
         &self.variables[id as usize]
     }
