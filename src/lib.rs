@@ -7,11 +7,14 @@
 pub mod check;
 pub mod diagnostic;
 pub mod engine;
+pub mod interop;
+pub mod lint;
 pub mod math;
 pub mod membership;
 pub mod operators;
 pub mod plan;
 pub mod render;
+pub mod sim;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;

@@ -9,7 +9,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use fzb::FileProvider;
 
+mod convert;
 mod eval;
+mod lint;
+mod sim;
 
 #[derive(Parser)]
 #[command(name = "fzb", version, about = "Compiler and workbench for adaptive fuzzy behavior hierarchies")]
@@ -46,6 +49,12 @@ enum Command {
     },
     /// Evaluate a hierarchy (a .fzb file or a compiled PLAN.json) on crisp inputs.
     Eval(eval::EvalArgs),
+    /// Find what is valid but almost certainly wrong in .fzb files.
+    Lint(lint::LintArgs),
+    /// Convert a controller between .fzb, fuzzylite's FLL and IEC 61131-7 FCL.
+    Convert(convert::ConvertArgs),
+    /// Run one episode of a navigation task.
+    Simulate(sim::SimulateArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -115,6 +124,9 @@ pub fn run() -> ExitCode {
             compile(&file, hierarchy.as_deref(), emit, output.as_deref(), &diagnostics.output())
         }
         Command::Eval(args) => eval::run(&args),
+        Command::Lint(args) => lint::run(&args),
+        Command::Convert(args) => convert::run(&args),
+        Command::Simulate(args) => sim::simulate(&args),
     }
 }
 

@@ -1,0 +1,1 @@
+//! The navigation simulator (issue 5). Placeholder until implemented.
