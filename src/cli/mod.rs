@@ -55,6 +55,11 @@ enum Command {
     Convert(convert::ConvertArgs),
     /// Run one episode of a navigation task.
     Simulate(sim::SimulateArgs),
+    /// Mean total reward of a hierarchy over a task's environments.
+    Score(sim::ScoreArgs),
+    /// Generate or list the environment sets.
+    #[command(subcommand)]
+    Envs(sim::EnvsCommand),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -127,6 +132,8 @@ pub fn run() -> ExitCode {
         Command::Lint(args) => lint::run(&args),
         Command::Convert(args) => convert::run(&args),
         Command::Simulate(args) => sim::simulate(&args),
+        Command::Score(args) => sim::score(&args),
+        Command::Envs(cmd) => sim::envs(&cmd),
     }
 }
 

@@ -1,13 +1,266 @@
-//! `fzb simulate`, `fzb score`, `fzb envs` (issue 5).
+//! `fzb simulate`, `fzb score`, `fzb envs`: the navigation simulator from the command line.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use fzb::sim::{self, Controller, Environment, Subset, Task, constants};
+
+use super::{DiagnosticFlags, fail, load_plan, write_out};
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
+    /// The hierarchy's .fzb file.
     file: String,
+    #[arg(long)]
+    hierarchy: Option<String>,
+    /// The task, e.g. `ca-gs-2d`.
+    #[arg(long)]
+    task: String,
+    /// An environment file (e.g. data/envs/ca-gs-2d/ca-gs-2d-00.json).
+    #[arg(long)]
+    env: String,
+    /// Write every agent's state at every step as CSV.
+    #[arg(long, value_name = "OUT.csv")]
+    trace: Option<String>,
+    /// Draw the world and the paths (seen from above).
+    #[arg(long, value_name = "OUT.svg")]
+    svg: Option<String>,
+    #[command(flatten)]
+    diagnostics: DiagnosticFlags,
+}
+
+#[derive(clap::Args)]
+pub struct ScoreArgs {
+    /// The hierarchy's .fzb file.
+    file: String,
+    #[arg(long)]
+    hierarchy: Option<String>,
+    /// The task, e.g. `ca-gs-2d`.
+    #[arg(long)]
+    task: String,
+    /// The fold (0–9): it tests on fold K, validates on fold K+1, trains on the others.
+    #[arg(long, default_value_t = 0)]
+    fold: usize,
+    /// Which environments of the fold.
+    #[arg(long = "set", default_value = "all", value_parser = ["train", "validation", "test", "all"])]
+    subset: String,
+    /// How results are printed.
+    #[arg(long, value_parser = ["text", "json"], default_value = "text")]
+    format: String,
+    /// The environment sets' folder.
+    #[arg(long, default_value = "data/envs")]
+    envs: String,
+    #[command(flatten)]
+    diagnostics: DiagnosticFlags,
+}
+
+#[derive(clap::Subcommand)]
+pub enum EnvsCommand {
+    /// Generate a task's 40 environments (appendix B) into DIR/TASK/.
+    Generate {
+        /// The task, e.g. `ca-gs-2d`, or `all`.
+        #[arg(long)]
+        task: String,
+        #[arg(long, default_value_t = constants::DEFAULT_SEED)]
+        seed: u64,
+        #[arg(long, default_value = "data/envs")]
+        out: String,
+    },
+    /// List the tasks and the environments present.
+    List {
+        #[arg(long, default_value = "data/envs")]
+        envs: String,
+    },
+}
+
+fn task(name: &str) -> Result<Task, ExitCode> {
+    Task::parse(name).map_err(fail)
+}
+
+fn read_env(path: &Path) -> Result<Environment, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
+}
+
+fn env_path(dir: &str, task: &Task, index: usize) -> PathBuf {
+    Path::new(dir).join(task.name()).join(format!("{}-{index:02}.json", task.name()))
 }
 
 pub fn simulate(args: &SimulateArgs) -> ExitCode {
-    let _ = &args.file;
-    super::fail("`fzb simulate` is not implemented yet")
+    let task = match task(&args.task) {
+        Ok(t) => t,
+        Err(c) => return c,
+    };
+    let env = match read_env(Path::new(&args.env)) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    if env.task != task.name() {
+        eprintln!(
+            "warning: `{}` was generated for task `{}`, running it as `{}`",
+            args.env,
+            env.task,
+            task.name()
+        );
+    }
+    let plan = match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let mut controller = match Controller::new(plan) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let mut rows = Vec::new();
+    let want_rows = args.trace.is_some() || args.svg.is_some();
+    let episode = match sim::run_episode(&mut controller, task, &env, want_rows.then_some(&mut rows)) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    let summary = format!(
+        "{}: {} after {} steps, total reward {:.3}",
+        env.name,
+        episode.outcome.as_str(),
+        episode.steps,
+        episode.reward
+    );
+    if let Some(path) = &args.trace {
+        let mut csv =
+            String::from("step,agent,x,y,z,yaw,pitch,speed,steer_yaw,steer_pitch,steer_speed,reward\n");
+        for r in &rows {
+            csv.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                r.step,
+                r.agent,
+                r.position[0],
+                r.position[1],
+                r.position[2],
+                r.yaw,
+                r.pitch,
+                r.speed,
+                r.commands[0],
+                r.commands[1],
+                r.commands[2],
+                r.reward
+            ));
+        }
+        if write_out(Some(path), &csv) != ExitCode::SUCCESS {
+            return ExitCode::FAILURE;
+        }
+    }
+    if let Some(path) = &args.svg {
+        let picture = sim::svg::render(&env, &rows, &format!("{} — {summary}", task.name()));
+        if write_out(Some(path), &picture) != ExitCode::SUCCESS {
+            return ExitCode::FAILURE;
+        }
+    }
+    println!("{summary}");
+    ExitCode::SUCCESS
+}
+
+pub fn score(args: &ScoreArgs) -> ExitCode {
+    let task = match task(&args.task) {
+        Ok(t) => t,
+        Err(c) => return c,
+    };
+    let subset = match Subset::parse(&args.subset) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    if args.fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {
+        return fail(format!("fold {} does not exist: folds are 0 to 9", args.fold));
+    }
+    let mut envs = Vec::new();
+    for i in sim::fold_indices(args.fold, subset) {
+        match read_env(&env_path(&args.envs, &task, i)) {
+            Ok(e) => envs.push(e),
+            Err(e) => {
+                return fail(format!(
+                    "{e}\nhint: the committed sets live in data/envs (run from the repository), or make them with \
+                     `fzb envs generate --task {} --out {}`",
+                    task.name(),
+                    args.envs
+                ));
+            }
+        }
+    }
+    let plan = match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let episodes = match sim::score(&plan, task, &envs) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    let mean = sim::mean_reward(&episodes);
+    if args.format == "json" {
+        let rows: Vec<serde_json::Value> = episodes
+            .iter()
+            .map(|e| {
+                serde_json::json!({"env": e.env, "reward": e.reward, "steps": e.steps, "outcome": e.outcome.as_str()})
+            })
+            .collect();
+        println!("{}", serde_json::json!({"task": task.name(), "mean": mean, "environments": rows}));
+        return ExitCode::SUCCESS;
+    }
+    for e in &episodes {
+        println!("{:<24} {:>10.3} {:>6} {}", e.env, e.reward, e.steps, e.outcome.as_str());
+    }
+    let count = |o: sim::Outcome| episodes.iter().filter(|e| e.outcome == o).count();
+    println!(
+        "{}: mean reward {mean:.3} over {} environments ({} goal, {} collision, {} timeout)",
+        task.name(),
+        episodes.len(),
+        count(sim::Outcome::Goal),
+        count(sim::Outcome::Collision),
+        count(sim::Outcome::Timeout)
+    );
+    ExitCode::SUCCESS
+}
+
+pub fn envs(cmd: &EnvsCommand) -> ExitCode {
+    match cmd {
+        EnvsCommand::Generate { task: name, seed, out } => {
+            let tasks = if name == "all" {
+                Task::all()
+            } else {
+                match task(name) {
+                    Ok(t) => vec![t],
+                    Err(c) => return c,
+                }
+            };
+            for t in tasks {
+                let dir = Path::new(out).join(t.name());
+                if let Err(e) = std::fs::create_dir_all(&dir) {
+                    return fail(format!("cannot create `{}`: {e}", dir.display()));
+                }
+                for i in 0..constants::ENVIRONMENTS {
+                    let env = sim::generate(&t, *seed, i);
+                    let path = env_path(out, &t, i);
+                    if let Err(e) = std::fs::write(&path, env.to_json()) {
+                        return fail(format!("cannot write `{}`: {e}", path.display()));
+                    }
+                }
+                eprintln!("{}: {} environments in {}", t.name(), constants::ENVIRONMENTS, dir.display());
+            }
+            ExitCode::SUCCESS
+        }
+        EnvsCommand::List { envs } => {
+            for t in Task::all() {
+                let present =
+                    (0..constants::ENVIRONMENTS).filter(|i| env_path(envs, &t, *i).exists()).count();
+                let p = t.params();
+                println!(
+                    "{:<22} agents {:?} obstacles {:?} hazards {:?} goal {:?}  {present}/{} in {envs}",
+                    t.name(),
+                    p.agents,
+                    p.obstacles,
+                    p.hazards,
+                    p.goal_distance,
+                    constants::ENVIRONMENTS
+                );
+            }
+            ExitCode::SUCCESS
+        }
+    }
 }

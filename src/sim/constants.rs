@@ -1,0 +1,68 @@
+//! Every constant of the simulator the seed leaves open, in one place (docs/simulator.md says
+//! why each has its value). Distances are in world units, times in steps.
+
+/// Episode length (seed §6.1).
+pub const MAX_STEPS: usize = 1500;
+
+/// Top speed, units per step.
+pub const MAX_SPEED: f64 = 1.0;
+/// Change of speed per step at `steer_speed = ±1`.
+pub const MAX_ACCEL: f64 = 0.05;
+/// Change of yaw (and of pitch) per step at `steer_yaw = ±1`, radians (15°).
+pub const MAX_TURN: f64 = std::f64::consts::PI / 12.0;
+/// Pitch is kept inside ±this, radians (80°), so the heading frame stays defined.
+pub const MAX_PITCH: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
+/// Agents are spheres of this radius.
+pub const AGENT_RADIUS: f64 = 0.5;
+/// A single agent reaches the goal within this distance of its centre.
+pub const GOAL_RADIUS: f64 = 2.0;
+/// A team reaches the goal when its mean position is within this distance (seed §6.3).
+pub const TEAM_GOAL_RADIUS: f64 = 8.0;
+
+/// Obstacles and agents farther than this are not sensed for collisions.
+pub const SENSOR_RANGE: f64 = 30.0;
+/// `time_to_collision` = predicted steps / this, clamped to 1.
+pub const COLLISION_HORIZON: f64 = 20.0;
+/// `goal_time` = distance / speed / this, clamped to 1.
+pub const GOAL_HORIZON: f64 = 100.0;
+/// `team_time` = distance to the team's mean position / speed / this, clamped to 1.
+pub const TEAM_HORIZON: f64 = 20.0;
+/// Below this speed no arrival or collision is predicted (times are 1).
+pub const MIN_SPEED: f64 = 1e-6;
+
+/// Hazards farther than this exert no force.
+pub const HAZARD_RANGE: f64 = 25.0;
+/// A hazard of strength `s` at distance `d` pushes with `s / max(d, 1)²`; the summed force's
+/// magnitude is divided by this and clamped to 1 (`runaway_strength`).
+pub const HAZARD_FORCE_MAX: f64 = 1.0;
+/// Teammates closer than this push (`separation_strength`), linearly more the closer.
+pub const SAFE_DISTANCE: f64 = 5.0;
+
+/// Normalisation of distances in the rewards of table 6.2.
+pub const GOAL_DISTANCE_MAX: f64 = 100.0;
+pub const TEAM_DISTANCE_MAX: f64 = 20.0;
+
+/// Rewards (seed table 6.2, §6.3).
+pub const COLLISION_REWARD: f64 = -150.0;
+pub const GOAL_REWARD: f64 = 150.0;
+pub const GOAL_DISTANCE_PENALTY: f64 = 0.03;
+pub const RUNAWAY_PENALTY: f64 = 0.06;
+pub const ALIGNMENT_PENALTY: f64 = 0.02;
+pub const COHESION_PENALTY: f64 = 0.04;
+pub const SEPARATION_PENALTY: f64 = 0.02;
+pub const CA_SURVIVAL_REWARD: f64 = 0.1;
+pub const FLOCKING_SURVIVAL_REWARD: f64 = 0.09;
+
+/// Wandering obstacles (COLLISIONAVOIDANCE task) turn by at most this per step, radians.
+pub const WANDER_TURN: f64 = 0.1;
+/// An obstacle keeps at least this free distance from the goal.
+pub const GOAL_CLEARANCE: f64 = 4.0;
+/// Attempts to place one object before it is left out.
+pub const PLACEMENT_ATTEMPTS: usize = 200;
+
+/// Seed of the committed environment sets (`data/envs`).
+pub const DEFAULT_SEED: u64 = 2009;
+/// Environments per task, in folds of [`FOLD_SIZE`] (seed §6.1).
+pub const ENVIRONMENTS: usize = 40;
+pub const FOLD_SIZE: usize = 4;

@@ -1,0 +1,221 @@
+//! Simulator tests: hand-built worlds with known rewards, sensors on hand-placed objects,
+//! determinism, environment generation within appendix B's ranges, and the committed sets.
+
+use fzb::plan::Plan;
+use fzb::sim::env::{AgentStart, Environment, Hazard, Obstacle};
+use fzb::sim::{self, Controller, Outcome, Task, World, constants};
+
+/// A hierarchy with one primitive that drives straight at full speed, whatever it senses.
+const STRAIGHT: &str = "
+    input goal_time in [0, 1] { ANY = rectangle(0, 1); }
+    output steer_yaw in [-1, 1] { CENTER = triangle(-1, 0, 1); }
+    output steer_speed in [-1, 1] { FASTER = right_shoulder(0, 1); }
+    output doa in [0, 1] { FULL = right_shoulder(0.9, 1); }
+    primitive go { inputs goal_time; outputs steer_yaw, steer_speed;
+        rules { if goal_time is ANY then steer_yaw is CENTER and steer_speed is FASTER; } }
+    composite top { children go; level full reads goal_time { if goal_time is ANY then go is FULL; } }
+    hierarchy straight { root top; }
+";
+
+fn plan(src: &str) -> Plan {
+    let checked = fzb::check_source("t.fzb", src);
+    let model = checked
+        .model
+        .unwrap_or_else(|| panic!("{}", fzb::render::short(&checked.diagnostics, &checked.sources)));
+    fzb::plan::compile_named(&model, &checked.sources, None).unwrap()
+}
+
+fn example(name: &str) -> Plan {
+    let path = format!("examples/{name}.fzb");
+    let bytes = std::fs::read(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let checked = fzb::check(&path, &fzb::MemoryFiles::default().with(&path, bytes));
+    fzb::plan::compile_named(checked.model.as_ref().unwrap(), &checked.sources, None).unwrap()
+}
+
+fn lone_agent(speed: f64) -> Environment {
+    Environment {
+        format: 1,
+        name: "hand".into(),
+        task: "gs-2d".into(),
+        seed: 1,
+        agents: vec![AgentStart { position: [0.0; 3], yaw: 0.0, pitch: 0.0, speed }],
+        obstacles: vec![],
+        hazards: vec![],
+        goal: None,
+    }
+}
+
+#[test]
+fn a_straight_run_to_the_goal_earns_the_goal_reward_minus_the_distance_penalty() {
+    let task = Task::parse("gs-2d").unwrap();
+    let env = Environment { goal: Some([50.0, 0.0, 0.0]), ..lone_agent(constants::MAX_SPEED) };
+    let mut c = Controller::new(plan(STRAIGHT)).unwrap();
+    let e = sim::run_episode(&mut c, task, &env, None).unwrap();
+    assert_eq!(e.outcome, Outcome::Goal);
+    // At 1 unit per step the agent is at x = k after step k; it is within 2 units of x = 50 at
+    // k = 49 (distance 1). Steps 1..=48 each cost 0.03 · (50 − k)/100; the goal pays 150.
+    assert_eq!(e.steps, 49);
+    let penalty: f64 = (1..=48).map(|k| 0.03 * (50 - k) as f64 / 100.0).sum();
+    assert!((e.reward - (150.0 - penalty)).abs() < 1e-9, "{} vs {}", e.reward, 150.0 - penalty);
+}
+
+#[test]
+fn a_head_on_collision_ends_the_episode_with_the_collision_penalty() {
+    let task = Task::parse("ca-2d").unwrap();
+    let obstacle = Obstacle { position: [10.0, 0.0, 0.0], radius: 2.0, velocity: [0.0; 3] };
+    let env =
+        Environment { obstacles: vec![obstacle], task: "ca-2d".into(), ..lone_agent(constants::MAX_SPEED) };
+    let mut c = Controller::new(plan(&STRAIGHT.replace("goal_time", "time_to_collision"))).unwrap();
+    let e = sim::run_episode(&mut c, task, &env, None).unwrap();
+    assert_eq!(e.outcome, Outcome::Collision);
+    // Contact when x > 10 − 2.5 = 7.5: after step 8. Steps 1..=7 earn the 0.1 survival reward.
+    assert_eq!(e.steps, 8);
+    assert!((e.reward - (7.0 * 0.1 - 150.0)).abs() < 1e-9, "{}", e.reward);
+}
+
+#[test]
+fn sensors_on_hand_placed_objects() {
+    let task = Task::parse("ca-gs-ra-2d").unwrap();
+    let env = Environment {
+        task: "ca-gs-ra-2d".into(),
+        obstacles: vec![Obstacle { position: [10.0, -1.0, 0.0], radius: 1.5, velocity: [0.0; 3] }],
+        hazards: vec![Hazard { position: [0.0, 5.0, 0.0], strength: 10.0 }],
+        goal: Some([0.0, -40.0, 0.0]),
+        ..lone_agent(0.5)
+    };
+    let world = World::new(task, &env);
+    let mut s = [0.0; 18];
+    world.sense(0, &mut s);
+    // Facing +x at 0.5/step: the obstacle (centre 10 ahead, 1 to the right) is hit when
+    // |(10 − t/2, −1)| = 2: t = 2 (10 − √3) steps; normalised by the 20-step horizon.
+    let t = 2.0 * (10.0 - 3f64.sqrt());
+    assert!((s[0] - t / 20.0).abs() < 1e-12, "time to collision {}", s[0]);
+    assert!((s[1] - (1.0f64).atan2(10.0)).abs() < 1e-12, "collision Θ {}", s[1]);
+    // The goal is straight to the right, 40 away: Θ = +π/2, time 40 / 0.5 / 100 = 0.8.
+    assert!((s[3] - 0.8).abs() < 1e-12 && (s[4] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    // The hazard 5 to the left pushes right (Θ = +π/2) with 10 / 25 = 0.4.
+    assert!((s[6] - 0.4).abs() < 1e-12 && (s[7] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+}
+
+#[test]
+fn the_same_environment_gives_the_same_bits() {
+    let task = Task::parse("flocking-ca-gs-ra-2d").unwrap();
+    let env = sim::generate(&task, 7, 3);
+    let p = example("flocking_ca_gs_ra");
+    let run = || {
+        let mut trace = Vec::new();
+        let mut c = Controller::new(p.clone()).unwrap();
+        let e = sim::run_episode(&mut c, task, &env, Some(&mut trace)).unwrap();
+        (e.reward.to_bits(), e.steps, trace)
+    };
+    let (a, b) = (run(), run());
+    assert_eq!(a.0, b.0);
+    assert_eq!(a.1, b.1);
+    assert_eq!(a.2, b.2);
+    // Wandering obstacles are seeded by the environment too.
+    let ca = Task::parse("ca-2d").unwrap();
+    let env = sim::generate(&ca, 7, 0);
+    let mut c = Controller::new(example("ca_gs")).unwrap();
+    let x = sim::run_episode(&mut c, ca, &env, None).unwrap();
+    let y = sim::run_episode(&mut c, ca, &env, None).unwrap();
+    assert_eq!(x, y);
+}
+
+#[test]
+fn scores_do_not_depend_on_the_thread_count() {
+    let task = Task::parse("ca-gs-2d").unwrap();
+    let envs: Vec<Environment> = (0..8).map(|i| sim::generate(&task, 11, i)).collect();
+    let p = example("ca_gs");
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+    let a = one.install(|| sim::score(&p, task, &envs).unwrap());
+    let b = many.install(|| sim::score(&p, task, &envs).unwrap());
+    assert_eq!(a, b);
+}
+
+#[test]
+fn generated_environments_obey_appendix_b() {
+    for task in Task::all() {
+        let p = task.params();
+        for i in 0..6 {
+            let env = sim::generate(&task, 99, i);
+            assert!(p.agents.0 <= env.agents.len() && env.agents.len() <= p.agents.1, "{}", env.name);
+            assert!(env.obstacles.len() <= p.obstacles.1 && env.hazards.len() <= p.hazards.1);
+            let d = |a: [f64; 3], b: [f64; 3]| {
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            };
+            for a in &env.agents {
+                assert!(d(a.position, [0.0; 3]) <= p.agent_radius + 1e-3, "{}", env.name);
+                assert!(a.speed <= p.max_initial_speed + 1e-9);
+                if task.dim == fzb::sim::Dim::D2 {
+                    assert_eq!(a.position[2], 0.0);
+                }
+                for o in &env.obstacles {
+                    assert!(
+                        d(a.position, o.position) - o.radius >= p.min_obstacle_agent - 1e-3,
+                        "{}",
+                        env.name
+                    );
+                }
+            }
+            for (k, o) in env.obstacles.iter().enumerate() {
+                assert!(
+                    2.0 * o.radius >= p.obstacle_size.0 - 1e-3 && 2.0 * o.radius <= p.obstacle_size.1 + 1e-3
+                );
+                for q in &env.obstacles[k + 1..] {
+                    assert!(
+                        d(o.position, q.position) - o.radius - q.radius >= p.min_obstacle_separation - 1e-3
+                    );
+                }
+            }
+            for h in &env.hazards {
+                assert!(h.strength >= p.hazard_strength.0 - 1e-3 && h.strength <= p.hazard_strength.1 + 1e-3);
+            }
+            if let (Some(g), Some((lo, hi))) = (env.goal, p.goal_distance) {
+                let n = env.agents.len() as f64;
+                let c = [0, 1, 2].map(|k| env.agents.iter().map(|a| a.position[k]).sum::<f64>() / n);
+                let dist = d(g, c);
+                assert!(dist >= lo - 1e-2 && dist <= hi + 1e-2, "{}: goal at {dist}", env.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_committed_sets_are_the_generators_output() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/envs");
+    for task in Task::all() {
+        for i in [0, 17, 39] {
+            let path = dir.join(task.name()).join(format!("{}-{i:02}.json", task.name()));
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(
+                text,
+                sim::generate(&task, constants::DEFAULT_SEED, i).to_json(),
+                "{}",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn folds_partition_the_environments() {
+    for k in 0..10 {
+        let (tr, va, te) = (
+            sim::fold_indices(k, sim::Subset::Train),
+            sim::fold_indices(k, sim::Subset::Validation),
+            sim::fold_indices(k, sim::Subset::Test),
+        );
+        assert_eq!((tr.len(), va.len(), te.len()), (32, 4, 4));
+        let mut all: Vec<usize> = tr.into_iter().chain(va).chain(te).collect();
+        all.sort();
+        assert_eq!(all, (0..40).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn an_unknown_input_is_reported() {
+    let src = STRAIGHT.replace("goal_time", "altitude");
+    let err = Controller::new(plan(&src)).err().unwrap();
+    assert!(err.contains("`altitude`"), "{err}");
+}
