@@ -403,9 +403,9 @@ fn list_inputs_prints_name_min_max() {
 fn modulation_original_and_extended_differ_on_flocking_ca() {
     let inputs = list_inputs("examples/flocking_ca.fzb");
     assert_eq!(inputs.len(), 8, "{inputs:?}");
-    // Varied values inside each universe (not all midpoints: there flocking's DOA is 0.5 and
-    // alignment's priorities are low, but any point where flocking's DOA is below 1 will do).
-    let fractions = [0.1, 0.58, 0.9, 0.74, 0.2, 0.34, 0.3, 0.82];
+    // Varied values inside each universe, with no collision looming (time_to_collision first):
+    // then the root runs flocking, and any point where flocking's DOA is below 1 will do.
+    let fractions = [0.95, 0.58, 0.9, 0.74, 0.2, 0.34, 0.3, 0.82];
     let mut sets = Vec::new();
     for ((name, min, max), f) in inputs.iter().zip(fractions) {
         sets.push("--set".to_string());

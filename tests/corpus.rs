@@ -81,7 +81,9 @@ fn examples_check_clean() {
         assert!(checked.diagnostics.is_empty(), "{snapshot}");
         let model = checked.model.unwrap();
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-        if stem != "heater" {
+        // The seed's hierarchies are named like their files; the heater and the primitive-task
+        // collections (several hierarchies, named like the simulator's tasks) are not.
+        if stem != "heater" && !stem.starts_with("primitive_tasks") {
             let h = model.hierarchy_named(&stem).unwrap_or_else(|| panic!("{stem}: no hierarchy `{stem}`"));
             assert_eq!(model.behavior(h.root).name, stem, "{stem}: root composite named like the file");
         }

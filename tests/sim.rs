@@ -86,9 +86,10 @@ fn sensors_on_hand_placed_objects() {
     let world = World::new(task, &env);
     let mut s = [0.0; 18];
     world.sense(0, &mut s);
-    // Facing +x at 0.5/step: the obstacle (centre 10 ahead, 1 to the right) is hit when
-    // |(10 − t/2, −1)| = 2: t = 2 (10 − √3) steps; normalised by the 20-step horizon.
-    let t = 2.0 * (10.0 - 3f64.sqrt());
+    // Facing +x at 0.5/step: the obstacle (centre 10 ahead, 1 to the right) counts as hit when
+    // the agent comes within the 1.5 clearance of its surface, |(10 − t/2, −1)| = 1.5 + 0.5 +
+    // 1.5 = 3.5: t = 2 (10 − √11.25) steps; normalised by the 20-step horizon.
+    let t = 2.0 * (10.0 - 11.25f64.sqrt());
     assert!((s[0] - t / 20.0).abs() < 1e-12, "time to collision {}", s[0]);
     assert!((s[1] - (1.0f64).atan2(10.0)).abs() < 1e-12, "collision Θ {}", s[1]);
     // The goal is straight to the right, 40 away: Θ = +π/2, time 40 / 0.5 / 100 = 0.8.

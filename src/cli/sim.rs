@@ -126,10 +126,15 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
     );
     if let Some(path) = &args.trace {
         let mut csv =
-            String::from("step,agent,x,y,z,yaw,pitch,speed,steer_yaw,steer_pitch,steer_speed,reward\n");
+            String::from("step,agent,x,y,z,yaw,pitch,speed,steer_yaw,steer_pitch,steer_speed,reward");
+        for n in sim::SENSOR_NAMES {
+            csv.push(',');
+            csv.push_str(n);
+        }
+        csv.push('\n');
         for r in &rows {
             csv.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.step,
                 r.agent,
                 r.position[0],
@@ -143,6 +148,10 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
                 r.commands[2],
                 r.reward
             ));
+            for x in r.sensors {
+                csv.push_str(&format!(",{x}"));
+            }
+            csv.push('\n');
         }
         if write_out(Some(path), &csv) != ExitCode::SUCCESS {
             return ExitCode::FAILURE;

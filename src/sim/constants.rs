@@ -22,12 +22,18 @@ pub const TEAM_GOAL_RADIUS: f64 = 8.0;
 
 /// Obstacles and agents farther than this are not sensed for collisions.
 pub const SENSOR_RANGE: f64 = 30.0;
+/// A "collision" is predicted when the course comes within this clearance of a body's surface:
+/// without a margin a course that grazes an obstacle reads as no collision at all.
+pub const COLLISION_MARGIN: f64 = 1.5;
 /// `time_to_collision` = predicted steps / this, clamped to 1.
 pub const COLLISION_HORIZON: f64 = 20.0;
 /// `goal_time` = distance / speed / this, clamped to 1.
 pub const GOAL_HORIZON: f64 = 100.0;
 /// `team_time` = distance to the team's mean position / speed / this, clamped to 1.
 pub const TEAM_HORIZON: f64 = 20.0;
+/// `team_time` assumes at least this speed: a stopped agent next to its team is "there", not
+/// "infinitely far" (with the raw speed, a slow agent would rush at its teammates).
+pub const TEAM_ARRIVAL_SPEED: f64 = 0.25;
 /// Below this speed no arrival or collision is predicted (times are 1).
 pub const MIN_SPEED: f64 = 1e-6;
 

@@ -90,6 +90,8 @@ pub struct TraceRow {
     pub pitch: f64,
     pub speed: f64,
     pub commands: [f64; 3],
+    /// What the agent sensed before choosing `commands` ([`SENSOR_NAMES`] order).
+    pub sensors: [f64; 18],
     /// The team's reward of this step.
     pub reward: f64,
 }
@@ -104,22 +106,26 @@ pub fn run_episode(
     let mut world = World::new(task, env);
     let mut sensors = [0.0; 18];
     let mut commands = vec![[0.0; 3]; world.agents.len()];
+    let mut sensed = vec![[0.0; 18]; world.agents.len()];
     let mut total = 0.0;
     let mut outcome = Outcome::Timeout;
     let mut steps = 0;
     if let Some(t) = trace.as_deref_mut() {
-        record(t, &world, 0, &commands, 0.0);
+        record(t, &world, 0, &commands, &sensed, 0.0);
     }
     while steps < constants::MAX_STEPS {
         for (i, c) in commands.iter_mut().enumerate() {
             world.sense(i, &mut sensors);
             *c = controller.act(&sensors).map_err(|e| format!("{}, step {steps}: {e}", env.name))?;
+            if trace.is_some() {
+                sensed[i] = sensors;
+            }
         }
         let (r, end) = world.step(&commands);
         total += r;
         steps += 1;
         if let Some(t) = trace.as_deref_mut() {
-            record(t, &world, steps, &commands, r);
+            record(t, &world, steps, &commands, &sensed, r);
         }
         if let Some(o) = end {
             outcome = o;
@@ -129,7 +135,14 @@ pub fn run_episode(
     Ok(Episode { env: env.name.clone(), reward: total, steps, outcome })
 }
 
-fn record(trace: &mut Vec<TraceRow>, world: &World, step: usize, commands: &[[f64; 3]], reward: f64) {
+fn record(
+    trace: &mut Vec<TraceRow>,
+    world: &World,
+    step: usize,
+    commands: &[[f64; 3]],
+    sensed: &[[f64; 18]],
+    reward: f64,
+) {
     for (i, a) in world.agents.iter().enumerate() {
         trace.push(TraceRow {
             step,
@@ -139,6 +152,7 @@ fn record(trace: &mut Vec<TraceRow>, world: &World, step: usize, commands: &[[f6
             pitch: a.pitch,
             speed: a.speed,
             commands: commands[i],
+            sensors: sensed[i],
             reward,
         });
     }

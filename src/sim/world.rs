@@ -156,12 +156,20 @@ impl World {
                 }
             };
             for o in &self.obstacles {
-                consider(o.position - a.position, va - o.velocity, o.radius + AGENT_RADIUS);
+                consider(
+                    o.position - a.position,
+                    va - o.velocity,
+                    o.radius + AGENT_RADIUS + COLLISION_MARGIN,
+                );
             }
             if parts.multi_agent() {
                 for (j, b) in self.agents.iter().enumerate() {
                     if j != i {
-                        consider(b.position - a.position, va - b.velocity(), 2.0 * AGENT_RADIUS);
+                        consider(
+                            b.position - a.position,
+                            va - b.velocity(),
+                            2.0 * AGENT_RADIUS + COLLISION_MARGIN,
+                        );
                     }
                 }
             }
@@ -197,7 +205,7 @@ impl World {
             // Cohesion: arrival time at the team's mean position.
             let center: V = others().map(|b| b.position).sum::<V>() / n;
             let d = center - a.position;
-            out[12] = if a.speed > MIN_SPEED { clamp01(d.norm() / a.speed / TEAM_HORIZON) } else { 1.0 };
+            out[12] = clamp01(d.norm() / a.speed.max(TEAM_ARRIVAL_SPEED) / TEAM_HORIZON);
             (out[13], out[14]) = a.direction_of(&d);
             // Separation: teammates closer than the safe distance push us away.
             let f = self.separation_force(i);
