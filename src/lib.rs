@@ -4,9 +4,11 @@
 //! `syntax` (text → AST) → `check` (AST → checked [`Model`]) → later stages.
 //! The library does no I/O: files reach it through a [`FileProvider`].
 
+pub mod bnf;
 pub mod check;
 pub mod diagnostic;
 pub mod engine;
+pub mod ge;
 pub mod interop;
 pub mod lint;
 pub mod math;

@@ -11,6 +11,8 @@ use fzb::FileProvider;
 
 mod convert;
 mod eval;
+mod evolve;
+mod ge;
 mod lint;
 mod sim;
 
@@ -60,6 +62,11 @@ enum Command {
     /// Generate or list the environment sets.
     #[command(subcommand)]
     Envs(sim::EnvsCommand),
+    /// Grammatical-evolution tools on BNF grammar files.
+    #[command(subcommand)]
+    Ge(ge::GeCommand),
+    /// Derive the BNF grammar for evolving a composite's ruleset at an abstraction level.
+    Grammar(evolve::GrammarArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -134,6 +141,8 @@ pub fn run() -> ExitCode {
         Command::Simulate(args) => sim::simulate(&args),
         Command::Score(args) => sim::score(&args),
         Command::Envs(cmd) => sim::envs(&cmd),
+        Command::Ge(cmd) => ge::run(&cmd),
+        Command::Grammar(args) => evolve::grammar(&args),
     }
 }
 
