@@ -9,6 +9,7 @@
 //! defuzzify (eq. 3.22). All buffers are allocated by [`Engine::new`]: evaluating allocates
 //! nothing.
 
+mod flat;
 mod sets;
 
 use crate::math::Leaf;
@@ -210,6 +211,8 @@ pub struct Engine {
     policies: Vec<Option<Box<dyn Policy>>>,
     force_sampled: bool,
     trace: Option<Trace>,
+    /// Flat plans (imported FLL/FCL engines): their own state and evaluation (`flat.rs`).
+    flat: Option<flat::FlatState>,
 }
 
 fn needs_samples(d: Defuzzifier) -> bool {
@@ -296,7 +299,15 @@ impl Engine {
             policies: (0..n_b).map(|_| None).collect(),
             force_sampled: false,
             trace: None,
+            flat: plan.flat.as_ref().map(|f| flat::FlatState::new(&plan, f)),
             plan,
+        }
+    }
+
+    /// Forgets what one evaluation passes to the next (fuzzylite's `lock-previous`).
+    pub fn reset(&mut self) {
+        if let Some(f) = &mut self.flat {
+            f.reset();
         }
     }
 
@@ -341,6 +352,15 @@ impl Engine {
 
     /// Evaluates and records rule activations and output sets (allocates; for `--trace`).
     pub fn eval_traced(&mut self, inputs: &[f64]) -> Result<Trace, EvalError> {
+        if self.flat.is_some() {
+            self.trace = Some(Trace {
+                activations: vec![Vec::new(); self.plan.rulesets.len()],
+                output_sets: Vec::new(),
+            });
+            let result = self.eval(inputs);
+            let trace = self.trace.take().unwrap_or_default();
+            return result.map(|_| trace);
+        }
         let saved = self.force_sampled;
         self.force_sampled = true;
         let mut trace =
@@ -380,6 +400,9 @@ impl Engine {
     pub fn eval(&mut self, inputs: &[f64]) -> Result<(), EvalError> {
         if inputs.len() != self.plan.inputs.len() {
             return Err(EvalError::Arity { expected: self.plan.inputs.len(), found: inputs.len() });
+        }
+        if self.flat.is_some() {
+            return self.eval_flat(inputs);
         }
         for (k, &x) in inputs.iter().enumerate() {
             let v = self.plan.inputs[k];

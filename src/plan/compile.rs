@@ -62,6 +62,7 @@ pub fn compile(model: &Model, sources: &SourceMap, h: &model::Hierarchy) -> Plan
             behaviors: Vec::new(),
             rulesets: Vec::new(),
             spans: SpanTable::default(),
+            flat: None,
         },
         output_settings: HashMap::new(),
         copies: Vec::new(),
@@ -454,30 +455,9 @@ impl Compiler<'_> {
         });
         v.output = spec.clone();
         for t in &mv.terms {
-            let (samples, linear, moments) = match &spec {
-                Some(spec) => {
-                    let g = spec.grid;
-                    let samples: Vec<f64> =
-                        (0..g.n as usize).map(|i| t.height * t.shape.eval(g.point(i))).collect();
-                    let m0 = samples.iter().sum();
-                    let m1 = samples.iter().enumerate().map(|(i, s)| g.point(i) * s).sum();
-                    let linear = t
-                        .shape
-                        .piecewise_linear(mv.min, mv.max)
-                        .map(|pts| pts.into_iter().map(|(x, y)| (x, y * t.height)).collect());
-                    (samples, linear, (m0, m1))
-                }
-                None => (Vec::new(), None, (0.0, 0.0)),
-            };
-            self.plan.terms.push(Term {
-                name: t.name.clone(),
-                var: id,
-                shape: t.shape.clone(),
-                height: t.height,
-                samples,
-                linear,
-                moments,
-            });
+            let grid = spec.as_ref().map(|s| s.grid);
+            let term = Term::new(t.name.clone(), id, t.shape.clone(), t.height, (mv.min, mv.max), grid, true);
+            self.plan.terms.push(term);
         }
     }
 

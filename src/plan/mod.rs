@@ -7,11 +7,18 @@
 //! samples) and carry their piecewise-linear form where they have one. Operator choices are
 //! resolved (ruleset → behavior → hierarchy → default). Spans live in a side table. No AST or
 //! model type appears in it; it is the only serialisable stage output.
+//!
+//! A plan of an engine imported from FLL or FCL (`crate::interop`) carries a [`Flat`] section:
+//! the engine then runs fuzzylite's semantics (rule blocks in order, outputs aggregated per
+//! variable, chaining, `nan` defaults) instead of the hierarchy loop; such plans are format
+//! [`FLAT_FORMAT_VERSION`], which an fzb without the section refuses to read.
 
 mod compile;
+mod flat;
 mod listing;
 
 pub use compile::{DEFAULT_RESOLUTION, compile, compile_named};
+pub use flat::{Activation, Block, Comparator, Compat, Flat, FlatDefuzzifier, FlatInput, FlatOutput};
 pub use listing::listing;
 
 use serde::{Deserialize, Serialize};
@@ -22,6 +29,10 @@ use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
 
 /// Bumped whenever the meaning or shape of a plan changes.
 pub const FORMAT_VERSION: u32 = 1;
+
+/// The format of plans with a [`Flat`] section (imported FLL/FCL engines): format 1 plus that
+/// section, so that an fzb which would ignore it refuses the plan instead.
+pub const FLAT_FORMAT_VERSION: u32 = 2;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
@@ -41,6 +52,9 @@ pub struct Plan {
     pub behaviors: Vec<Behavior>,
     pub rulesets: Vec<Ruleset>,
     pub spans: SpanTable,
+    /// fuzzylite semantics for an imported engine; `None` for hierarchies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flat: Option<Flat>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -111,6 +125,33 @@ impl Term {
     /// Height-scaled membership of a crisp value.
     pub fn membership(&self, x: f64) -> f64 {
         self.height * self.shape.eval(x)
+    }
+
+    /// A term of variable `var` on universe `[min, max]`; output terms (`grid` given) are
+    /// sampled on the grid, with their moments and, when `linear`, their piecewise-linear form.
+    pub fn new(
+        name: String,
+        var: u32,
+        shape: Shape,
+        height: f64,
+        universe: (f64, f64),
+        grid: Option<Grid>,
+        linear: bool,
+    ) -> Term {
+        let (samples, linear, moments) = match grid {
+            Some(g) => {
+                let samples: Vec<f64> = (0..g.n as usize).map(|i| height * shape.eval(g.point(i))).collect();
+                let m0 = samples.iter().sum();
+                let m1 = samples.iter().enumerate().map(|(i, s)| g.point(i) * s).sum();
+                let linear = linear
+                    .then(|| shape.piecewise_linear(universe.0, universe.1))
+                    .flatten()
+                    .map(|pts| pts.into_iter().map(|(x, y)| (x, y * height)).collect());
+                (samples, linear, (m0, m1))
+            }
+            None => (Vec::new(), None, (0.0, 0.0)),
+        };
+        Term { name, var, shape, height, samples, linear, moments }
     }
 }
 
@@ -235,8 +276,14 @@ impl Plan {
     /// Checks every index and size a plan read from a file could get wrong, so the engine can
     /// trust it. Compiled plans always pass.
     pub fn validate(&self) -> Result<(), String> {
-        if self.format_version != FORMAT_VERSION {
-            return Err(format!("plan format {} (this fzb reads {FORMAT_VERSION})", self.format_version));
+        let expected = if self.flat.is_some() { FLAT_FORMAT_VERSION } else { FORMAT_VERSION };
+        if self.format_version != expected {
+            return Err(match self.format_version {
+                FORMAT_VERSION | FLAT_FORMAT_VERSION => {
+                    format!("the plan is corrupt: format {} without its sections", self.format_version)
+                }
+                v => format!("plan format {v} (this fzb reads {FORMAT_VERSION} and {FLAT_FORMAT_VERSION})"),
+            });
         }
         let (nv, nt, nb, nr) =
             (self.variables.len(), self.terms.len(), self.behaviors.len(), self.rulesets.len());
@@ -322,8 +369,12 @@ impl Plan {
                 for op in &rule.program {
                     match op {
                         Op::Term { term } => {
+                            // Flat engines read output terms (fuzzylite's chaining).
                             let ok = (*term as usize) < nt
-                                && self.variables[self.terms[*term as usize].var as usize].output.is_none();
+                                && (self.flat.is_some()
+                                    || self.variables[self.terms[*term as usize].var as usize]
+                                        .output
+                                        .is_none());
                             if !ok {
                                 return bad(&format!("antecedent term in ruleset {i}"));
                             }
@@ -385,6 +436,9 @@ impl Plan {
         }
         if self.spans.rules.iter().zip(&self.rulesets).any(|(s, r)| s.len() != r.rules.len()) {
             return bad("span table");
+        }
+        if let Some(flat) = &self.flat {
+            flat.validate(self).map_err(|what| format!("the plan is corrupt: {what}"))?;
         }
         Ok(())
     }
