@@ -3,6 +3,7 @@
 //! Every stage reports problems as [`Diagnostic`] values; nothing here prints. Rendering (miette,
 //! codespan-reporting, JSON) lives in `render`. The catalogue of codes is [`Code`]; each code has
 //! a one-line summary, and `docs/language.md` lists them all (a test keeps the two in step).
+//! Lint codes (`W…`) belong to the lint stage's catalogue and reach diagnostics as [`Code::Lint`].
 
 use crate::source::Span;
 
@@ -10,20 +11,25 @@ macro_rules! codes {
     ($($variant:ident = $code:literal : $summary:literal,)*) => {
         /// The stable code of a diagnostic.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-        pub enum Code { $($variant,)* }
+        pub enum Code {
+            $($variant,)*
+            /// A lint of the `lint` stage's own catalogue (`crate::lint::LINTS`), e.g. `W0101`
+            /// `unused-variable`. Not in [`Code::ALL`], which lists the errors of `check`.
+            Lint { code: &'static str, name: &'static str },
+        }
 
         impl Code {
-            /// Every code, in catalogue order.
+            /// Every error code, in catalogue order (lint codes are catalogued in `lint`).
             pub const ALL: &'static [Code] = &[$(Code::$variant,)*];
 
             /// The code as written in messages and docs, e.g. `E0101`.
             pub fn as_str(self) -> &'static str {
-                match self { $(Code::$variant => $code,)* }
+                match self { $(Code::$variant => $code,)* Code::Lint { code, .. } => code }
             }
 
-            /// One line saying what the code means.
+            /// One line saying what the code means (a lint's name for a lint).
             pub fn summary(self) -> &'static str {
-                match self { $(Code::$variant => $summary,)* }
+                match self { $(Code::$variant => $summary,)* Code::Lint { name, .. } => name }
             }
         }
     };

@@ -9,7 +9,7 @@
 mod load;
 pub mod model;
 mod shapes;
-mod suggest;
+pub(crate) mod suggest;
 
 use std::collections::HashMap;
 
@@ -190,6 +190,15 @@ impl<'d> Checker<'d> {
             }
         }
         self.sensor_cycles();
+        let mut sets: Vec<(&String, &(usize, Span))> = self.term_set_names.iter().collect();
+        sets.sort_by_key(|(_, (i, _))| *i);
+        for (name, (i, span)) in sets {
+            if let Some(list) = &self.term_sets[*i] {
+                let (min, max, terms) = (list.min, list.max, list.terms.clone());
+                self.model.term_sets.push(TermSet { name: name.clone(), span: *span, min, max, terms });
+            }
+        }
+        self.model.attributes = files.iter().flat_map(|f| f.attributes.iter().cloned()).collect();
         self.model
     }
 

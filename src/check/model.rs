@@ -11,6 +11,7 @@ use crate::math::MathExpr;
 pub use crate::membership::Shape;
 use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
 use crate::source::Span;
+pub use crate::syntax::ast::{Attribute, LintLevel};
 
 /// Index into [`Model::variables`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -29,6 +30,11 @@ pub struct Model {
     pub variables: Vec<Variable>,
     pub behaviors: Vec<Behavior>,
     pub hierarchies: Vec<Hierarchy>,
+    /// Every term set, in declaration order (variables copy their terms; `lint` reads the sets
+    /// themselves, e.g. for a set no variable uses).
+    pub term_sets: Vec<TermSet>,
+    /// The lint attributes of every file, unresolved (`lint` knows the catalogue of names).
+    pub attributes: Vec<Attribute>,
 }
 
 impl Model {
@@ -92,6 +98,16 @@ pub struct Term {
     pub shape: Shape,
     /// In `(0, 1]`; the membership function is multiplied by it.
     pub height: f64,
+}
+
+/// `terms NAME in [min, max] { … }`.
+#[derive(Clone, Debug)]
+pub struct TermSet {
+    pub name: String,
+    pub span: Span,
+    pub min: f64,
+    pub max: f64,
+    pub terms: Vec<Term>,
 }
 
 /// Operator choices of one scope; `None` inherits from the enclosing scope.

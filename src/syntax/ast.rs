@@ -17,6 +17,46 @@ pub struct Ident {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct File {
     pub items: Vec<Item>,
+    /// Lint attributes, file-level (`#![…]`) first, then item attributes in source order.
+    pub attributes: Vec<Attribute>,
+}
+
+/// The level a lint attribute sets (docs/lints.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LintLevel {
+    Allow,
+    Warn,
+    Deny,
+}
+
+impl LintLevel {
+    pub const ALL: &'static [LintLevel] = &[LintLevel::Allow, LintLevel::Warn, LintLevel::Deny];
+
+    pub fn keyword(self) -> &'static str {
+        match self {
+            LintLevel::Allow => "allow",
+            LintLevel::Warn => "warn",
+            LintLevel::Deny => "deny",
+        }
+    }
+
+    pub fn from_keyword(word: &str) -> Option<Self> {
+        LintLevel::ALL.iter().copied().find(|l| l.keyword() == word)
+    }
+}
+
+/// `#[allow(a, b)]` before an item, or `#![warn(c)]` at the top of a file. Names are not
+/// resolved here: the lint stage knows the catalogue.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attribute {
+    pub level: LintLevel,
+    pub lints: Vec<Ident>,
+    /// The attribute itself.
+    pub span: Span,
+    /// What it applies to: the whole file (`#![…]`) or the item after it (`#[…]`).
+    pub scope: Span,
+    /// `#![…]` (file-level) rather than `#[…]`.
+    pub inner: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -198,6 +198,9 @@ fn describe(r: Rule) -> String {
         Rule::point => "a point `(x, y)`",
         Rule::shape_arg => "a parameter",
         Rule::level => "`level`",
+        Rule::lint_level => "`allow`, `deny`, `warn`",
+        Rule::lint_name | Rule::lint_list => "a lint name",
+        Rule::outer_attribute | Rule::inner_attribute => "an attribute",
         _ => return format!("`{}`", name.replace('_', " ")),
     }
     .to_string()
@@ -272,6 +275,11 @@ impl<'a> Builder<'a> {
         let mut names: Vec<String> = names.iter().flat_map(|n| n.split(", ").map(str::to_string)).collect();
         names.sort();
         names.dedup();
+        // An item may be preceded by lint attributes; saying so in every "expected an item"
+        // would only add noise, so attributes are named only when nothing else is expected.
+        if names.iter().any(|n| n != "`#`" && n != "an attribute") {
+            names.retain(|n| n != "`#`" && n != "an attribute");
+        }
         // Collapse the pieces of arithmetic: operator tokens become "an operator", and the
         // tokens a number may start with are "a number".
         const OPS: &[&str] = &["`+`", "`-`", "`*`", "`/`", "`%`", "`^`"];
@@ -326,18 +334,66 @@ impl<'a> Builder<'a> {
 
     fn file(&mut self, pair: Pair<'_, Rule>) -> File {
         let mut items = Vec::new();
+        let mut attributes = Vec::new();
+        // Item attributes wait for the item they apply to.
+        let mut pending: Vec<Attribute> = Vec::new();
+        let whole = Span::new(self.file, 0..self.text.len());
         for p in kids(pair) {
             match p.as_rule() {
-                Rule::bad_item => self.recovered(p, Rule::single_item, "a top-level item"),
-                Rule::EOI => {}
+                Rule::inner_attribute => attributes.extend(self.attribute(p, whole, true)),
+                Rule::outer_attribute => pending.extend(self.attribute(p, whole, false)),
+                Rule::bad_item if p.as_str().trim_start().starts_with("#!") => {
+                    pending.clear();
+                    let start = p.as_span().start() + (p.as_str().len() - p.as_str().trim_start().len());
+                    let end = start + p.as_str().trim().len();
+                    let d = Diagnostic::error(
+                        Code::Syntax,
+                        "a file attribute `#![…]` must come before every item",
+                        Span::new(self.file, start..end),
+                        "after an item",
+                    )
+                    .with_help(
+                        "move it to the top of the file, or write `#[…]` to apply it to the next item only",
+                    );
+                    self.diags.push(d);
+                }
+                Rule::bad_item => {
+                    pending.clear(); // the item they were for is broken (and reported)
+                    self.recovered(p, Rule::single_item, "a top-level item");
+                }
+                Rule::EOI => {
+                    if let Some(a) = pending.first() {
+                        let d = Diagnostic::error(
+                            Code::Syntax,
+                            "attribute without an item",
+                            a.span,
+                            "nothing follows this attribute",
+                        )
+                        .with_help("put it before the item it applies to, or write `#![…]` at the top of the file for all of it");
+                        self.diags.push(d);
+                    }
+                }
                 _ => {
+                    let scope = self.span(&p);
                     if let Some(item) = self.item(p) {
                         items.push(item);
+                        attributes.extend(pending.drain(..).map(|a| Attribute { scope, ..a }));
+                    } else {
+                        pending.clear();
                     }
                 }
             }
         }
-        File { items }
+        File { items, attributes }
+    }
+
+    /// `#[level(name, …)]` / `#![level(name, …)]`; `scope` is replaced for item attributes.
+    fn attribute(&self, pair: Pair<'_, Rule>, scope: Span, inner: bool) -> Option<Attribute> {
+        let span = self.span(&pair);
+        let mut it = kids(pair);
+        let level = LintLevel::from_keyword(it.next()?.as_str())?;
+        let lints = kids(it.next()?).map(|p| self.ident(p)).collect();
+        Some(Attribute { level, lints, span, scope, inner })
     }
 
     fn item(&mut self, pair: Pair<'_, Rule>) -> Option<Item> {
