@@ -1,13 +1,255 @@
-//! `fzb grammar` and `fzb evolve` (placeholder until implemented).
+//! `fzb grammar` (derive a composite's BNF grammar) and `fzb evolve` (grammatical evolution in
+//! the simulator, with checkpoints, a CSV and an SVG of the run, and the best ruleset as `.fzb`).
 
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
+
+use fzb::ge::{self, Checkpoint, Config, Problem};
+use fzb::sim::{self, Environment, Subset, Task};
+
+use super::{Disk, fail, write_out};
 
 #[derive(clap::Args)]
 pub struct GrammarArgs {
+    /// The .fzb file declaring the composite.
     file: String,
+    /// The composite whose ruleset is evolved.
+    #[arg(long)]
+    behavior: String,
+    /// The abstraction level (its `reads` give the antecedent variables).
+    #[arg(long, default_value = "full")]
+    level: String,
+    /// Motor consequents over the joint state of every primitive below (seed fig. 5.5).
+    #[arg(long)]
+    monolithic: bool,
+    /// Bias toward more rules with a weight instead of the seed's duplicated alternative.
+    #[arg(long)]
+    weighted: bool,
+    #[arg(short, long)]
+    output: Option<String>,
 }
 
 pub fn grammar(args: &GrammarArgs) -> ExitCode {
-    let _ = &args.file;
-    super::fail("`fzb grammar` is not implemented yet")
+    let checked = fzb::check(&args.file, &Disk);
+    let Some(model) = checked.model else {
+        eprint!("{}", fzb::render::short(&checked.diagnostics, &checked.sources));
+        return fail(format!("`{}` has errors", args.file));
+    };
+    let bias = if args.weighted { ge::derive::Bias::Weight } else { ge::derive::Bias::Duplicate };
+    let g = if args.monolithic {
+        ge::derive::monolithic_grammar(&model, &args.behavior, bias)
+    } else {
+        ge::derive::composite_grammar(&model, &args.behavior, &args.level, bias)
+    };
+    match g {
+        Ok(g) => write_out(args.output.as_deref(), &fzb::bnf::print::print(&g)),
+        Err(e) => fail(e),
+    }
+}
+
+#[derive(clap::Args)]
+pub struct EvolveArgs {
+    /// The .fzb file declaring the composite and a hierarchy that runs it.
+    file: String,
+    #[arg(long)]
+    behavior: String,
+    #[arg(long)]
+    level: String,
+    /// The task, e.g. `ca-gs-2d`.
+    #[arg(long)]
+    task: String,
+    #[arg(long)]
+    hierarchy: Option<String>,
+    #[arg(long, default_value_t = 0)]
+    fold: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long, default_value_t = 50)]
+    generations: usize,
+    #[arg(long, default_value_t = 50)]
+    population: usize,
+    /// Evolve from this grammar file instead of the derived one.
+    #[arg(long)]
+    grammar: Option<String>,
+    /// The run directory (default: runs/BEHAVIOR-LEVEL-TASK-fFOLD-sSEED).
+    #[arg(long)]
+    out: Option<String>,
+    /// Continue the run in --out from its checkpoint.
+    #[arg(long)]
+    resume: bool,
+    /// The environment sets' folder.
+    #[arg(long, default_value = "data/envs")]
+    envs: String,
+}
+
+fn load_envs(dir: &str, task: &Task, fold: usize, subset: Subset) -> Result<Vec<Environment>, String> {
+    sim::fold_indices(fold, subset)
+        .into_iter()
+        .map(|i| {
+            let path = Path::new(dir).join(task.name()).join(format!("{}-{i:02}.json", task.name()));
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+            Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
+        })
+        .collect()
+}
+
+fn clock(secs: f64) -> String {
+    let s = secs.max(0.0).round() as u64;
+    format!("{}:{:02}", s / 60, s % 60)
+}
+
+pub fn evolve(args: &EvolveArgs) -> ExitCode {
+    match evolve_inner(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
+
+fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
+    let task = Task::parse(&args.task)?;
+    if args.fold >= 10 {
+        return Err(format!("fold {} does not exist: folds are 0 to 9", args.fold));
+    }
+    let user_grammar = match &args.grammar {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read `{path}`: {e}"))?;
+            Some(fzb::bnf::parse::parse(&text).map_err(|e| format!("`{path}`: {e}"))?)
+        }
+        None => None,
+    };
+    let from_file = user_grammar.is_some();
+    let problem = Problem::new(
+        &args.file,
+        &Disk,
+        args.hierarchy.as_deref(),
+        &args.behavior,
+        &args.level,
+        task,
+        user_grammar,
+    )?;
+    if from_file {
+        probe_grammar(&problem)?;
+    }
+    let config = Config {
+        population: args.population,
+        generations: args.generations,
+        seed: args.seed,
+        fold: args.fold,
+        ..Config::default()
+    };
+    let out = PathBuf::from(args.out.clone().unwrap_or_else(|| {
+        format!("runs/{}-{}-{}-f{}-s{}", args.behavior, args.level, task.name(), args.fold, args.seed)
+    }));
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create `{}`: {e}", out.display()))?;
+    let checkpoint_path = out.join("checkpoint.json");
+    let resume = if args.resume {
+        let text = std::fs::read_to_string(&checkpoint_path)
+            .map_err(|e| format!("cannot resume: `{}`: {e}", checkpoint_path.display()))?;
+        Some(
+            serde_json::from_str::<Checkpoint>(&text)
+                .map_err(|e| format!("`{}` is not a checkpoint: {e}", checkpoint_path.display()))?,
+        )
+    } else {
+        None
+    };
+    let train = load_envs(&args.envs, &task, args.fold, Subset::Train)?;
+    let validation = load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
+    let test = load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    std::fs::write(out.join("grammar.bnf"), fzb::bnf::print::print(&problem.grammar))
+        .map_err(|e| e.to_string())?;
+    let started = Instant::now();
+    let first = resume.as_ref().map_or(0, |c| c.next);
+    let tty = std::io::stderr().is_terminal();
+    let mut save_error = None;
+    let mut on_generation = |g: &ge::Generation, c: &Checkpoint| {
+        // Save atomically: a run killed mid-write keeps the previous checkpoint.
+        let tmp = out.join("checkpoint.json.tmp");
+        let json = serde_json::to_string(c).expect("checkpoints serialise");
+        if let Err(e) = std::fs::write(&tmp, json).and_then(|_| std::fs::rename(&tmp, &checkpoint_path)) {
+            save_error = Some(format!("cannot save the checkpoint: {e}"));
+        }
+        let done = g.index + 1 - first;
+        let left = config.generations - g.index - 1;
+        let eta = started.elapsed().as_secs_f64() / done as f64 * left as f64;
+        let line = format!(
+            "gen {:>3}/{}  best {:>8.2}  mean {:>8.2}  valid {:>3.0}%  validation {:>8.2}  ETA {}",
+            g.index + 1,
+            config.generations,
+            g.best_train,
+            g.mean_train,
+            100.0 * g.valid,
+            g.validation,
+            clock(eta)
+        );
+        if tty {
+            eprint!("\r{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    };
+    let outcome = ge::run(&problem, &config, &train, &validation, &test, resume, &mut on_generation)?;
+    if tty {
+        eprintln!();
+    }
+    if let Some(e) = save_error {
+        return Err(e);
+    }
+    let mut csv = String::from("generation,best_train,mean_train,valid,best_validation\n");
+    for g in &outcome.history {
+        csv.push_str(&format!(
+            "{},{},{},{},{}\n",
+            g.index, g.best_train, g.mean_train, g.valid, g.validation
+        ));
+    }
+    std::fs::write(out.join("generations.csv"), csv).map_err(|e| e.to_string())?;
+    std::fs::write(
+        out.join("fitness.svg"),
+        ge::plot::svg(&outcome.history, &format!("{} {} on {}", args.behavior, args.level, task.name())),
+    )
+    .map_err(|e| e.to_string())?;
+    let best = problem.best_source(&outcome.best_phenotype)?;
+    let best_name = format!("best-{}.fzb", args.behavior);
+    std::fs::write(out.join(&best_name), &best).map_err(|e| e.to_string())?;
+    let summary = serde_json::json!({
+        "file": args.file, "behavior": args.behavior, "level": args.level, "task": task.name(),
+        "fold": args.fold, "seed": args.seed, "generations": config.generations, "population": config.population,
+        "best_generation": outcome.best_generation, "validation": outcome.validation, "test": outcome.test,
+        "best_rules": outcome.best_phenotype, "seconds": started.elapsed().as_secs_f64(),
+    });
+    std::fs::write(out.join("summary.json"), format!("{summary:#}\n")).map_err(|e| e.to_string())?;
+    println!(
+        "best of run: generation {}, validation {:.3}, test {:.3}; ruleset in {}",
+        outcome.best_generation,
+        outcome.validation,
+        outcome.test,
+        out.join(&best_name).display()
+    );
+    Ok(())
+}
+
+/// A user's grammar must produce rulesets of this composite: map a few genomes and check.
+fn probe_grammar(problem: &Problem<'_>) -> Result<(), String> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut last = String::from("no sampled genome maps to a phenotype");
+    for _ in 0..30 {
+        let n = rng.random_range(50..=200);
+        let genome: Vec<u8> = (0..n).map(|_| rng.random_range(0..=255u8)).collect();
+        if let Some(p) = problem.phenotype(&genome) {
+            match problem.splice(&p).and_then(|s| problem.plan(&s)) {
+                Ok(_) => return Ok(()),
+                Err(e) => {
+                    last =
+                        format!("phenotype `{}` is not a ruleset of `{}`: {e}", p.trim(), problem.composite)
+                }
+            }
+        }
+    }
+    Err(format!(
+        "the grammar does not produce rulesets of `{}` at level `{}`: {last}",
+        problem.composite, problem.level
+    ))
 }

@@ -67,6 +67,8 @@ enum Command {
     Ge(ge::GeCommand),
     /// Derive the BNF grammar for evolving a composite's ruleset at an abstraction level.
     Grammar(evolve::GrammarArgs),
+    /// Evolve a composite's ruleset by grammatical evolution in the simulator.
+    Evolve(evolve::EvolveArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -143,6 +145,7 @@ pub fn run() -> ExitCode {
         Command::Envs(cmd) => sim::envs(&cmd),
         Command::Ge(cmd) => ge::run(&cmd),
         Command::Grammar(args) => evolve::grammar(&args),
+        Command::Evolve(args) => evolve::evolve(&args),
     }
 }
 
