@@ -16,6 +16,7 @@ pub mod membership;
 pub mod operators;
 pub mod plan;
 pub mod render;
+pub mod rl;
 pub mod sim;
 pub mod source;
 pub mod stdlib;

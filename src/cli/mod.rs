@@ -13,6 +13,7 @@ mod convert;
 mod eval;
 mod evolve;
 mod ge;
+mod learn;
 mod lint;
 mod sim;
 
@@ -69,6 +70,8 @@ enum Command {
     Grammar(evolve::GrammarArgs),
     /// Evolve a composite's ruleset by grammatical evolution in the simulator.
     Evolve(evolve::EvolveArgs),
+    /// Learn a behavior by Sarsa(λ) in the simulator (composite, modular or monolithic).
+    Learn(learn::LearnArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -146,6 +149,7 @@ pub fn run() -> ExitCode {
         Command::Ge(cmd) => ge::run(&cmd),
         Command::Grammar(args) => evolve::grammar(&args),
         Command::Evolve(args) => evolve::evolve(&args),
+        Command::Learn(args) => learn::run(&args),
     }
 }
 
