@@ -1,15 +1,93 @@
-//! `fzb lint` (issue 7).
+//! `fzb lint FILE…`: check each file, lint it, print the diagnostics (issue 7).
+//!
+//! Levels given on the command line apply to every file (`--allow`, then `--warn`, then `--deny`);
+//! attributes in a file override them. Exit 1 when a file has errors or a denied lint fires, or
+//! when a lint name is unknown; 0 otherwise (warnings alone do not fail).
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
+
+use fzb::lint::{LintLevel, Options};
+
+use super::{Color, Disk, Format};
 
 #[derive(clap::Args)]
 pub struct LintArgs {
     /// Files to lint.
     #[arg(required = true)]
     files: Vec<String>,
+    /// How diagnostics are printed.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    format: Format,
+    /// When to colour human output.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+    /// Silence a lint or group (`unused`, `coverage`, `rules`, `hierarchy`, `abstraction`, `all`).
+    #[arg(long, value_name = "LINT")]
+    allow: Vec<String>,
+    /// Report a lint or group as a warning (turns on lints that are allowed by default).
+    #[arg(long, value_name = "LINT")]
+    warn: Vec<String>,
+    /// Report a lint or group as an error and exit 1 when it fires (`--deny warnings`: every warning).
+    #[arg(long, value_name = "LINT")]
+    deny: Vec<String>,
 }
 
 pub fn run(args: &LintArgs) -> ExitCode {
-    let _ = &args.files;
-    super::fail("`fzb lint` is not implemented yet")
+    let mut options = Options::default();
+    for (names, level) in
+        [(&args.allow, LintLevel::Allow), (&args.warn, LintLevel::Warn), (&args.deny, LintLevel::Deny)]
+    {
+        for name in names {
+            if let Err(e) = options.set(name, level) {
+                return super::fail(e);
+            }
+        }
+    }
+    let color = match args.color {
+        Color::Always => true,
+        Color::Never => false,
+        Color::Auto => std::io::stderr().is_terminal(),
+    };
+    let mut failed = false;
+    for path in &args.files {
+        let checked = fzb::check(path, &Disk);
+        let (diagnostics, summary) = match fzb::lint::lint_checked(&checked, &options) {
+            Some(report) => {
+                failed |= report.denied > 0;
+                let summary = match (report.denied, report.warnings) {
+                    (0, 0) => "ok".to_string(),
+                    (d, w) => {
+                        let mut parts = Vec::new();
+                        if d > 0 {
+                            parts.push(format!("{d} denied lint{}", if d == 1 { "" } else { "s" }));
+                        }
+                        if w > 0 {
+                            parts.push(format!("{w} warning{}", if w == 1 { "" } else { "s" }));
+                        }
+                        parts.join(", ")
+                    }
+                };
+                (report.diagnostics, summary)
+            }
+            None => {
+                failed = true;
+                let errors =
+                    checked.diagnostics.iter().filter(|d| d.severity == fzb::Severity::Error).count();
+                (
+                    checked.diagnostics.clone(),
+                    format!("{errors} error{}, not linted", if errors == 1 { "" } else { "s" }),
+                )
+            }
+        };
+        match args.format {
+            Format::Json => print!("{}", fzb::render::json(&diagnostics, &checked.sources)),
+            Format::Short => eprint!("{}", fzb::render::short(&diagnostics, &checked.sources)),
+            Format::Human => eprint!("{}", fzb::render::human(&diagnostics, &checked.sources, color)),
+        }
+        if !matches!(args.format, Format::Json) {
+            eprintln!("{path}: {summary}");
+        }
+    }
+    if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
 }
