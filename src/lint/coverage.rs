@@ -7,7 +7,7 @@
 use crate::check::model::{Term, VarKind};
 use crate::source::Span;
 
-use super::universe::{Method, Partition, num};
+use super::universe::{Method, Partition, num, pct};
 use super::{Ctx, LintId, list};
 
 /// A term "reaches 1" when its greatest membership is at least `1 - FULL_TOLERANCE`.
@@ -60,9 +60,8 @@ fn gaps(ctx: &mut Ctx<'_>, part: &Partition, what: &str, span: Span) {
         place.push(format!("at {}", list(&points)));
     }
     let more = if gaps.len() > 4 { format!(" and {} more", gaps.len() - 4) } else { String::new() };
-    let share: f64 = gaps.iter().map(|g| g.length).sum::<f64>() / (part.max - part.min);
-    let share =
-        if share > 0.0 { format!(", {}% of its universe", num(100.0 * share)) } else { String::new() };
+    let share: f64 = gaps.iter().map(|g| g.share).sum();
+    let share = if share > 0.0 { format!(", {} of its universe", pct(share)) } else { String::new() };
     let method = part.method();
     let d = ctx.report(
         LintId::CoverageGap,

@@ -13,7 +13,7 @@
 use crate::check::model::{Antecedent, Model, Rule, TermId, VarId};
 use crate::operators::{Hedge, SNorm, TNorm};
 
-use super::universe::{Method, Partition};
+use super::universe::{Method, Partition, lerp};
 
 /// Points of the low-discrepancy sample.
 pub(crate) const SAMPLES: usize = 65536;
@@ -226,7 +226,6 @@ impl Space {
             for l in &ls {
                 method = method.and(part.methods[l.term.0 as usize]);
             }
-            let span = part.max - part.min;
             let mut patterns: Vec<Pattern> = Vec::new();
             for i in 0..part.xs.len() {
                 let mut bits = 0u64;
@@ -236,7 +235,7 @@ impl Space {
                         bits |= 1 << k;
                     }
                 }
-                let w = part.length(i) / span;
+                let w = part.share(i);
                 match patterns.iter_mut().find(|p| p.bits == bits) {
                     Some(p) => {
                         if p.weight == 0.0 && w > 0.0 {
@@ -410,7 +409,7 @@ pub(crate) fn sample(model: &Model, rules: &Sampled<'_>) -> (f64, Option<Witness
         for (j, v) in vars.iter().enumerate() {
             let u = (0.5 + alpha[j] * n as f64).fract();
             let var = model.var(*v);
-            values[j] = var.min + u * (var.max - var.min);
+            values[j] = lerp(var.min, var.max, u);
         }
         let mu = |v: VarId, t: TermId| {
             let j = vars.iter().position(|x| *x == v).unwrap_or(0);

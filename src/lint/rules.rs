@@ -10,7 +10,7 @@ use crate::check::model::{Antecedent, Consequent, Model, Rule, Target};
 use crate::operators::Hedge;
 
 use super::logic::{Formula, SAMPLES, Sampled, Space, Witness, fires, sample};
-use super::universe::num;
+use super::universe::{num, pct};
 use super::{AddLabel, Ctx, LintId, RulesetRef, list, rulesets};
 
 /// The antecedent as a canonical string (equal strings: equal antecedents, for any operators).
@@ -154,11 +154,6 @@ fn pairs(ctx: &mut Ctx<'_>, rs: &RulesetRef<'_>) {
 fn at(w: &Witness, model: &Model) -> String {
     let parts: Vec<String> = w.iter().map(|(v, x)| format!("{} = {}", model.var(*v).name, num(*x))).collect();
     if parts.is_empty() { String::new() } else { format!("e.g. at {}", parts.join(", ")) }
-}
-
-fn pct(share: f64) -> String {
-    let p = 100.0 * share;
-    if p >= 0.01 { format!("{}%", num(p)) } else { format!("{p:.2e}%") }
 }
 
 /// Rules that never fire, and the share of the input space where none does.

@@ -143,7 +143,7 @@ impl Partition {
                 .extend(breakpoints(&t.shape).into_iter().filter(|x| x.is_finite() && *x > min && *x < max));
         }
         if sampled {
-            points.extend((1..GRID).map(|i| min + (max - min) * i as f64 / GRID as f64));
+            points.extend((1..GRID).map(|i| lerp(min, max, i as f64 / GRID as f64)));
         }
         points.sort_by(f64::total_cmp);
         points.dedup();
@@ -151,7 +151,7 @@ impl Partition {
         let mut empty = Vec::with_capacity(2 * points.len());
         for w in points.windows(2) {
             xs.push(w[0]);
-            let mid = 0.5 * (w[0] + w[1]);
+            let mid = w[0] / 2.0 + w[1] / 2.0;
             // Between adjacent floats the open interval holds no input: keep the index parity and
             // let the interval take after its ends.
             empty.extend([false, !(mid > w[0] && mid < w[1])]);
@@ -172,9 +172,14 @@ impl Partition {
         self.methods.iter().fold(Method::Exact, |m, x| m.and(*x))
     }
 
-    /// The length of the universe a position stands for (0 for a point or an empty interval).
-    pub(crate) fn length(&self, i: usize) -> f64 {
-        if i % 2 == 0 || self.empty[i] { 0.0 } else { self.xs[i + 1] - self.xs[i - 1] }
+    /// The share of the universe a position stands for (0 for a point or an empty interval).
+    /// Halved before subtracting, so that even `[-1e308, 1e308]` does not overflow.
+    pub(crate) fn share(&self, i: usize) -> f64 {
+        if i % 2 == 0 || self.empty[i] {
+            0.0
+        } else {
+            (self.xs[i + 1] / 2.0 - self.xs[i - 1] / 2.0) / (self.max / 2.0 - self.min / 2.0)
+        }
     }
 
     /// The greatest membership of `term` over the universe, height not applied, and where.
@@ -204,8 +209,8 @@ impl Partition {
             }
             let lo = if start % 2 == 0 { self.xs[start] } else { self.xs[start - 1] };
             let hi = if i % 2 == 0 { self.xs[i] } else { self.xs[i + 1] };
-            let length: f64 = (start..=i).map(|k| self.length(k)).sum();
-            out.push(Interval { lo, hi, lo_closed: start % 2 == 0, hi_closed: i % 2 == 0, length });
+            let share: f64 = (start..=i).map(|k| self.share(k)).sum();
+            out.push(Interval { lo, hi, lo_closed: start % 2 == 0, hi_closed: i % 2 == 0, share });
             i += 1;
         }
         out
@@ -245,8 +250,8 @@ pub(crate) struct Interval {
     pub hi: f64,
     pub lo_closed: bool,
     pub hi_closed: bool,
-    /// Its length (0 for a point).
-    pub length: f64,
+    /// Its share of the universe (0 for a point).
+    pub share: f64,
 }
 
 impl std::fmt::Display for Interval {
@@ -260,8 +265,26 @@ impl std::fmt::Display for Interval {
     }
 }
 
-/// A number for messages: at most 4 decimals, no trailing zeros.
+/// The point a share `u` of the way from `a` to `b`, without overflow.
+pub(crate) fn lerp(a: f64, b: f64, u: f64) -> f64 {
+    a * (1.0 - u) + b * u
+}
+
+/// A share as a percentage for messages: `12.5%`, or `3.1e-5%` when tiny.
+pub(crate) fn pct(share: f64) -> String {
+    let p = 100.0 * share;
+    if p >= 0.01 { format!("{}%", num(p)) } else { format!("{p:.2e}%") }
+}
+
+/// A number for messages: at most 4 decimals, no trailing zeros; scientific when very large or
+/// very small.
 pub(crate) fn num(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+        let s = format!("{x:.4e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
+    }
     let s = format!("{x:.4}");
     let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
     if s == "-0" { "0".to_string() } else { s }
@@ -293,8 +316,8 @@ mod tests {
         let gaps: Vec<String> = p.gaps().iter().map(|g| g.to_string()).collect();
         assert_eq!(gaps, ["[40, 60]", "(95, 97)", "(97, 100]"]);
         assert_eq!(p.method(), Method::Exact);
-        let total: f64 = p.gaps().iter().map(|g| g.length).sum();
-        assert!((total - 25.0).abs() < 1e-12);
+        let total: f64 = p.gaps().iter().map(|g| g.share).sum();
+        assert!((total - 0.25).abs() < 1e-12);
         for i in 0..=100_000 {
             let x = i as f64 / 1000.0;
             let zero = terms.iter().all(|t| t.shape.eval(x) == 0.0);
@@ -303,6 +326,19 @@ mod tests {
             });
             assert_eq!(zero, inside, "at {x}");
         }
+    }
+
+    #[test]
+    fn huge_universes_do_not_overflow() {
+        let terms = vec![
+            term(Shape::Triangle { a: -1e308, b: 0.0, c: 0.0 }),
+            term(Shape::Gaussian { mean: 0.0, sd: 1.0 }),
+        ];
+        let p = Partition::new(-1e308, 1e308, &terms);
+        assert!(p.xs.iter().all(|x| x.is_finite()));
+        let total: f64 = (0..p.xs.len()).map(|i| p.share(i)).sum();
+        assert!((total - 1.0).abs() < 1e-9, "{total}");
+        assert!(p.gaps().iter().all(|g| g.share.is_finite()));
     }
 
     #[test]
@@ -330,5 +366,7 @@ mod tests {
         assert_eq!(p.method(), Method::Sampled(GRID + 1));
         assert_eq!(num(std::f64::consts::FRAC_PI_4), "0.7854");
         assert_eq!(num(2.0), "2");
+        assert_eq!(num(-1e308), "-1e308");
+        assert_eq!(num(1.5e-7), "1.5e-7");
     }
 }
