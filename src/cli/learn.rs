@@ -1,14 +1,247 @@
-//! `fzb learn` (issue 8).
+//! `fzb learn`: Sarsa(λ) in the simulator (composite, modular or monolithic RL) on one fold,
+//! with a progress line, checkpoints (`--resume` continues a killed run to the same result), the
+//! learning curve as CSV and SVG, and the best-of-run policy as a crisp table and a `.fzb` file.
 
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use fzb::rl::{self, Checkpoint, Config, Encoding, Method, Options, Params, Problem, TraceMode};
+use fzb::sim::{self, Environment, Subset, Task};
+
+use super::{Disk, fail};
 
 #[derive(clap::Args)]
 pub struct LearnArgs {
-    /// The .fzb file.
+    /// The .fzb file declaring the composite and a hierarchy that runs it.
     file: String,
+    /// The composite learned (composite RL) or whose primitives are learned (modular, monolithic).
+    #[arg(long)]
+    behavior: String,
+    /// The abstraction level: the composite's state (composite RL).
+    #[arg(long, default_value = "full")]
+    level: String,
+    /// The task, e.g. `ca-gs-2d`.
+    #[arg(long)]
+    task: String,
+    /// composite, modular or monolithic.
+    #[arg(long, default_value = "composite")]
+    method: String,
+    #[arg(long)]
+    hierarchy: Option<String>,
+    #[arg(long, default_value_t = 0)]
+    fold: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Total Q-value updates.
+    #[arg(long, default_value_t = 20_000)]
+    updates: u64,
+    /// Save and score the Q-networks every this many updates.
+    #[arg(long, default_value_t = 1_000)]
+    every: u64,
+    /// State encoding: terms (one-hot per term), memberships, crisp (one unit per variable).
+    #[arg(long, default_value = "terms")]
+    encoding: String,
+    /// Eligibility traces: replacing, replacing-reset or accumulating (docs/rl.md).
+    #[arg(long, default_value = "replacing")]
+    traces: String,
+    /// Composite RL: learn over all joint DOA actions, not only those giving some child FULL.
+    #[arg(long)]
+    no_prune: bool,
+    /// The run directory (default: runs/rl-METHOD-BEHAVIOR-LEVEL-TASK-fFOLD-sSEED).
+    #[arg(long)]
+    out: Option<String>,
+    /// Continue the run in --out from its checkpoint.
+    #[arg(long)]
+    resume: bool,
+    /// The environment sets' folder.
+    #[arg(long, default_value = "data/envs")]
+    envs: String,
+}
+
+fn load_envs(dir: &str, task: &Task, fold: usize, subset: Subset) -> Result<Vec<Environment>, String> {
+    sim::fold_indices(fold, subset)
+        .into_iter()
+        .map(|i| {
+            let path = Path::new(dir).join(task.name()).join(format!("{}-{i:02}.json", task.name()));
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+            Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
+        })
+        .collect()
 }
 
 pub fn run(args: &LearnArgs) -> ExitCode {
-    let _ = &args.file;
-    super::fail("`fzb learn` is not implemented yet")
+    match learn(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}
+
+fn learn(args: &LearnArgs) -> Result<(), String> {
+    let task = Task::parse(&args.task)?;
+    if args.fold >= 10 {
+        return Err(format!("fold {} does not exist: folds are 0 to 9", args.fold));
+    }
+    let method = Method::parse(&args.method)?;
+    let options = Options {
+        method,
+        encoding: Encoding::parse(&args.encoding)?,
+        prune: !args.no_prune,
+        hierarchy: args.hierarchy.clone(),
+    };
+    let problem = Arc::new(Problem::new(&args.file, &Disk, &args.behavior, &args.level, task, &options)?);
+    let config = Config {
+        params: Params { traces: TraceMode::parse(&args.traces)?, ..Params::default() },
+        updates: args.updates,
+        snapshot_every: args.every,
+        seed: args.seed,
+        fold: args.fold,
+    };
+    let level = if method == Method::Composite { format!("-{}", args.level) } else { String::new() };
+    let out = PathBuf::from(args.out.clone().unwrap_or_else(|| {
+        format!(
+            "runs/rl-{}-{}{level}-{}-f{}-s{}",
+            method.as_str(),
+            args.behavior,
+            task.name(),
+            args.fold,
+            args.seed
+        )
+    }));
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create `{}`: {e}", out.display()))?;
+    let checkpoint_path = out.join("checkpoint.json");
+    let resume = if args.resume {
+        let text = std::fs::read_to_string(&checkpoint_path)
+            .map_err(|e| format!("cannot resume: `{}`: {e}", checkpoint_path.display()))?;
+        Some(
+            serde_json::from_str::<Checkpoint>(&text)
+                .map_err(|e| format!("`{}` is not a checkpoint: {e}", checkpoint_path.display()))?,
+        )
+    } else {
+        None
+    };
+    let train = load_envs(&args.envs, &task, args.fold, Subset::Train)?;
+    let validation = load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
+    let test = load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    eprintln!(
+        "{} RL of `{}` on {}: {} module(s), {} inputs, {} actions (of {}), {} updates",
+        method.as_str(),
+        args.behavior,
+        task.name(),
+        problem.modules.len(),
+        problem.modules.iter().map(|m| m.inputs(problem.encoding)).sum::<usize>(),
+        problem.actions.len(),
+        problem.all_actions,
+        config.updates
+    );
+    let started = Instant::now();
+    let first = resume.as_ref().map_or(0, |c| c.learners[0].updates);
+    let tty = std::io::stderr().is_terminal();
+    let mut save_error = None;
+    let mut on_checkpoint = |c: &Checkpoint| {
+        // Atomically: a run killed mid-write keeps the previous checkpoint.
+        let tmp = out.join("checkpoint.json.tmp");
+        let json = serde_json::to_string(c).expect("checkpoints serialise");
+        if let Err(e) = std::fs::write(&tmp, json).and_then(|_| std::fs::rename(&tmp, &checkpoint_path)) {
+            save_error = Some(format!("cannot save the checkpoint: {e}"));
+        }
+        let Some(p) = c.curve.last() else { return };
+        let done = (p.updates - first.min(p.updates)).max(1) as f64;
+        let eta =
+            started.elapsed().as_secs_f64() / done * (config.updates - p.updates.min(config.updates)) as f64;
+        let best = c.best.as_ref().map_or(f64::NAN, |(i, _)| c.curve[*i].validation);
+        let line = format!(
+            "updates {:>9}/{}  episodes {:>5}  train {:>8.2}  validation {:>8.2}  best {:>8.2}  ETA {}s",
+            p.updates,
+            config.updates,
+            p.episodes,
+            p.train,
+            p.validation,
+            best,
+            eta.round()
+        );
+        if tty {
+            eprint!("\r{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    };
+    let outcome = rl::run(&problem, &config, &train, &validation, &test, resume, &mut on_checkpoint)?;
+    if tty {
+        eprintln!();
+    }
+    if let Some(e) = save_error {
+        return Err(e);
+    }
+    let mut csv = String::from("updates,episodes,train,validation\n");
+    for p in &outcome.curve {
+        csv.push_str(&format!("{},{},{},{}\n", p.updates, p.episodes, p.train, p.validation));
+    }
+    write(&out.join("curve.csv"), &csv)?;
+    let title = format!("{} RL, {} {} on {}", method.as_str(), args.behavior, args.level, task.name());
+    write(&out.join("curve.svg"), &rl::export::svg(&outcome.curve, &title))?;
+    write(
+        &out.join("best-networks.json"),
+        &serde_json::to_string(&outcome.best).expect("networks serialise"),
+    )?;
+    let mut exported = Vec::new();
+    match rl::export::table(&problem, &outcome.best) {
+        Ok(rows) => {
+            write(&out.join("best-policy.csv"), &rl::export::csv(&problem, &rows))?;
+            exported.push("best-policy.csv".to_string());
+            if method == Method::Composite {
+                let rules = rl::export::rules(&problem, &rows);
+                let name = format!("best-{}.fzb", args.behavior);
+                match fzb_file(args, task, &rules) {
+                    Ok(text) => {
+                        write(&out.join(&name), &text)?;
+                        exported.push(name);
+                    }
+                    Err(e) => eprintln!("warning: no .fzb export: {e}"),
+                }
+            }
+        }
+        Err(e) => eprintln!("warning: no policy table: {e}"),
+    }
+    let summary = serde_json::json!({
+        "file": args.file, "behavior": args.behavior, "level": args.level, "task": task.name(),
+        "method": method.as_str(), "fold": args.fold, "seed": args.seed, "updates": config.updates,
+        "snapshot_every": config.snapshot_every, "encoding": args.encoding, "traces": args.traces,
+        "actions": problem.actions.len(), "best_updates": outcome.curve[outcome.best_point].updates,
+        "validation": outcome.validation, "test": outcome.test, "seconds": started.elapsed().as_secs_f64(),
+    });
+    write(&out.join("summary.json"), &format!("{summary:#}\n"))?;
+    println!(
+        "best of run: {} updates, validation {:.3}, test {:.3}; {} in {}",
+        outcome.curve[outcome.best_point].updates,
+        outcome.validation,
+        outcome.test,
+        if exported.is_empty() { "networks".to_string() } else { exported.join(", ") },
+        out.display()
+    );
+    Ok(())
+}
+
+/// The source with the composite's level replaced by the learned rules and the hierarchy set to
+/// run that level (via the GE splicer, which does exactly this for evolved rulesets).
+fn fzb_file(args: &LearnArgs, task: Task, rules: &str) -> Result<String, String> {
+    let p = fzb::ge::Problem::new(
+        &args.file,
+        &Disk,
+        args.hierarchy.as_deref(),
+        &args.behavior,
+        &args.level,
+        task,
+        None,
+    )?;
+    let text = p.best_source(rules)?;
+    p.plan(&p.splice(rules)?)?;
+    Ok(text)
 }

@@ -1,0 +1,424 @@
+//! What a learner learns: a [`Problem`] binds a `.fzb` hierarchy, a behavior and (for composite
+//! RL) an abstraction level to a task, and fixes the learner's state encoding and action set.
+//!
+//! - **Composite** (seed §5.1): the state is the composite's level (`level … reads …`), the
+//!   actions are joint assignments of DOA terms to its children, applied as the terms' centroids
+//!   through [`crate::engine::Engine::attach`]; the children run unchanged.
+//! - **Monolithic**: one learner over the joint state (every input of the primitives below the
+//!   behavior), actions = every combination of motor-output terms (table A.1: 35 in 2-D, 175 in
+//!   3-D with the seed's 7 yaw terms; std::terms has 5 × 5 in 2-D), applied as the terms' centroids.
+//! - **Modular** (seed §2.3.2): one learner per primitive below the behavior, over that
+//!   primitive's inputs, with the monolithic action set; "greatest mass" (eq. 2.2) picks actions.
+//!
+//! The plan is compiled with the composite at the level, and the level's ruleset extended by
+//! weight-0 rules reading every variable of the level, so the plan computes all the level's state
+//! (a plan holds only the state its rules read) while the ruleset's output is unchanged.
+
+use serde::{Deserialize, Serialize};
+
+use crate::check::model::{self, Antecedent, BehaviorKind, Consequent, Model, Rule, Ruleset, TermId};
+use crate::check::{self, FileProvider};
+use crate::plan::{self, Plan};
+use crate::sim::{SENSOR_NAMES, Task};
+
+/// Which of the three learners.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Method {
+    Composite,
+    Modular,
+    Monolithic,
+}
+
+impl Method {
+    pub fn parse(s: &str) -> Result<Method, String> {
+        match s {
+            "composite" => Ok(Method::Composite),
+            "modular" => Ok(Method::Modular),
+            "monolithic" => Ok(Method::Monolithic),
+            _ => Err(format!("unknown method `{s}`: composite, modular or monolithic")),
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Composite => "composite",
+            Method::Modular => "modular",
+            Method::Monolithic => "monolithic",
+        }
+    }
+}
+
+/// How a state variable's crisp value becomes network inputs (docs/rl.md, "State").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Encoding {
+    /// One unit per term, one-hot on the term of highest membership (ties: the first): the
+    /// seed's discrete states (tables A.2, A.3, D.1–D.3). The default.
+    Terms,
+    /// One unit per term holding its membership degree.
+    Memberships,
+    /// One unit per variable: its crisp value scaled to `[0, 1]` over its universe.
+    Crisp,
+}
+
+impl Encoding {
+    pub fn parse(s: &str) -> Result<Encoding, String> {
+        match s {
+            "terms" => Ok(Encoding::Terms),
+            "memberships" => Ok(Encoding::Memberships),
+            "crisp" => Ok(Encoding::Crisp),
+            _ => Err(format!("unknown encoding `{s}`: terms, memberships or crisp")),
+        }
+    }
+}
+
+/// One state variable of a learner.
+#[derive(Clone, Debug)]
+pub struct StateVar {
+    pub name: String,
+    /// Plan variable id (its value in `Engine::values()`).
+    pub var: u32,
+    /// Index in [`SENSOR_NAMES`], when the variable is a simulator input.
+    pub sensor: Option<usize>,
+    pub min: f64,
+    pub max: f64,
+    pub terms: Vec<plan::Term>,
+}
+
+impl StateVar {
+    pub fn units(&self, e: Encoding) -> usize {
+        if e == Encoding::Crisp { 1 } else { self.terms.len() }
+    }
+
+    /// The term of highest membership at `x` (ties: the first).
+    pub fn term_of(&self, x: f64) -> usize {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (k, t) in self.terms.iter().enumerate() {
+            let m = t.membership(x);
+            if m > best.1 {
+                best = (k, m);
+            }
+        }
+        best.0
+    }
+
+    fn encode(&self, x: f64, e: Encoding, out: &mut Vec<f64>) {
+        match e {
+            Encoding::Crisp => {
+                let span = self.max - self.min;
+                out.push(if span > 0.0 { ((x - self.min) / span).clamp(0.0, 1.0) } else { 0.0 });
+            }
+            Encoding::Terms => {
+                let k = self.term_of(x);
+                out.extend((0..self.terms.len()).map(|i| if i == k { 1.0 } else { 0.0 }));
+            }
+            Encoding::Memberships => out.extend(self.terms.iter().map(|t| t.membership(x))),
+        }
+    }
+}
+
+/// The state of one learner (one module).
+#[derive(Clone, Debug)]
+pub struct Module {
+    /// The primitive (modular) or the behavior learned.
+    pub name: String,
+    pub state: Vec<StateVar>,
+}
+
+impl Module {
+    pub fn inputs(&self, e: Encoding) -> usize {
+        self.state.iter().map(|s| s.units(e)).sum()
+    }
+
+    /// Encodes the state from plan-variable values into `out` (cleared first).
+    pub fn encode(&self, values: &[f64], e: Encoding, out: &mut Vec<f64>) {
+        out.clear();
+        for s in &self.state {
+            s.encode(values[s.var as usize], e, out);
+        }
+    }
+}
+
+/// What an action sets: a child's DOA or a motor output, from one of its terms.
+#[derive(Clone, Debug)]
+pub struct ActionTarget {
+    pub name: String,
+    pub terms: Vec<String>,
+    /// Each term's centroid: the crisp value written when it is chosen.
+    pub values: Vec<f64>,
+    /// Motor targets: 0 yaw, 1 pitch, 2 speed.
+    pub motor: Option<usize>,
+}
+
+/// A learning problem (module doc).
+#[derive(Clone, Debug)]
+pub struct Problem {
+    pub method: Method,
+    pub task: Task,
+    pub encoding: Encoding,
+    pub behavior: String,
+    pub level: String,
+    pub plan: Plan,
+    pub modules: Vec<Module>,
+    pub targets: Vec<ActionTarget>,
+    /// Per action, the chosen term of each target.
+    pub actions: Vec<Vec<u16>>,
+    /// The unpruned action count (table A.1's "All Actions").
+    pub all_actions: usize,
+}
+
+/// Options of [`Problem::new`].
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub method: Method,
+    pub encoding: Encoding,
+    /// Composite RL: keep only joint actions giving some child the highest DOA term (table A.1's
+    /// "Pruned Actions": 5ⁿ − 4ⁿ of 5ⁿ, e.g. 9 of 25 for two children).
+    pub prune: bool,
+    pub hierarchy: Option<String>,
+}
+
+fn centroid(t: &plan::Term) -> f64 {
+    if t.moments.0 > 0.0 { t.moments.1 / t.moments.0 } else { 0.0 }
+}
+
+fn state_var(plan: &Plan, name: &str) -> Result<StateVar, String> {
+    let id = plan
+        .variables
+        .iter()
+        .position(|v| v.name == name && v.role != plan::Role::Output)
+        .ok_or_else(|| format!("the plan does not compute `{name}`"))? as u32;
+    let v = plan.var(id);
+    Ok(StateVar {
+        name: name.to_string(),
+        var: id,
+        sensor: SENSOR_NAMES.iter().position(|s| *s == name),
+        min: v.min,
+        max: v.max,
+        terms: plan.terms_of(id).to_vec(),
+    })
+}
+
+/// Every combination of `counts[i]` terms, the first target varying slowest.
+fn product(counts: &[usize]) -> Vec<Vec<u16>> {
+    let mut out = vec![Vec::new()];
+    for &n in counts {
+        out =
+            out.into_iter().flat_map(|p| (0..n as u16).map(move |k| [p.clone(), vec![k]].concat())).collect();
+    }
+    out
+}
+
+/// The primitives below `b`, in hierarchy order, without repeats.
+fn primitives_below(model: &Model, b: model::BehaviorId) -> Vec<model::BehaviorId> {
+    let mut out = Vec::new();
+    let mut stack = vec![b];
+    while let Some(x) = stack.pop() {
+        match &model.behavior(x).kind {
+            BehaviorKind::Primitive { .. } => {
+                if !out.contains(&x) {
+                    out.push(x);
+                }
+            }
+            BehaviorKind::Composite { children, .. } => stack.extend(children.iter().rev()),
+        }
+    }
+    out
+}
+
+impl Problem {
+    /// Checks `path`, compiles the hierarchy that runs `behavior` (at `level` for composite RL)
+    /// and builds the state and action sets. Errors say what is wrong with the user's choice.
+    pub fn new(
+        path: &str,
+        provider: &dyn FileProvider,
+        behavior: &str,
+        level: &str,
+        task: Task,
+        options: &Options,
+    ) -> Result<Problem, String> {
+        let checked = check::check(path, provider);
+        let mut model =
+            checked.model.ok_or_else(|| format!("`{path}` has errors: run `fzb check {path}`"))?;
+        let b =
+            model.behavior_named(behavior).ok_or_else(|| format!("no behavior `{behavior}` in `{path}`"))?;
+        let h = match &options.hierarchy {
+            Some(n) => model
+                .hierarchies
+                .iter()
+                .position(|h| &h.name == n)
+                .ok_or_else(|| format!("no hierarchy `{n}`"))?,
+            None => model
+                .hierarchies
+                .iter()
+                .position(|h| h.order.contains(&b))
+                .ok_or_else(|| format!("no hierarchy runs `{behavior}`"))?,
+        };
+        if !model.hierarchies[h].order.contains(&b) {
+            return Err(format!("hierarchy `{}` does not run `{behavior}`", model.hierarchies[h].name));
+        }
+        let BehaviorKind::Composite { children, doa, levels } = model.behavior(b).kind.clone() else {
+            return Err(format!(
+                "`{behavior}` is a primitive; learning needs a composite and the behaviors below it"
+            ));
+        };
+        let mut reads = Vec::new();
+        if options.method == Method::Composite {
+            let Some(l) = levels.iter().position(|l| l.name == level) else {
+                let names: Vec<&str> = levels.iter().map(|l| l.name.as_str()).collect();
+                return Err(format!(
+                    "`{behavior}` has no level `{level}`; its levels are {}",
+                    names.join(", ")
+                ));
+            };
+            reads.clone_from(&levels[l].reads);
+            // Weight-0 rules reading every level variable (module doc).
+            let span = levels[l].span;
+            let extra: Vec<Rule> = reads
+                .iter()
+                .map(|v| Rule {
+                    antecedent: Antecedent::Is { var: *v, hedges: Vec::new(), term: TermId(0), span },
+                    consequents: vec![Consequent {
+                        target: model::Target::Child(children[0]),
+                        var: doa,
+                        hedges: Vec::new(),
+                        term: TermId(0),
+                        span,
+                    }],
+                    weight: 0.0,
+                    span,
+                })
+                .collect();
+            if let BehaviorKind::Composite { levels, .. } = &mut model.behaviors[b.0 as usize].kind {
+                let rs = levels[l].rules.get_or_insert_with(|| Ruleset {
+                    rules: Vec::new(),
+                    operators: Default::default(),
+                    span,
+                });
+                rs.rules.extend(extra);
+            }
+            for (x, name) in &mut model.hierarchies[h].levels {
+                if *x == b {
+                    *name = level.to_string();
+                }
+            }
+        }
+        let plan = plan::compile(&model, &checked.sources, &model.hierarchies[h]);
+        let prims = primitives_below(&model, b);
+        let modules = match options.method {
+            Method::Composite => vec![Module {
+                name: behavior.to_string(),
+                state: reads
+                    .iter()
+                    .map(|v| state_var(&plan, &model.var(*v).name))
+                    .collect::<Result<_, _>>()?,
+            }],
+            Method::Monolithic | Method::Modular => {
+                let mut per = Vec::new();
+                for p in &prims {
+                    let BehaviorKind::Primitive { inputs, .. } = &model.behavior(*p).kind else {
+                        unreachable!()
+                    };
+                    let state: Vec<StateVar> = inputs
+                        .iter()
+                        .map(|v| state_var(&plan, &model.var(*v).name))
+                        .collect::<Result<_, _>>()?;
+                    per.push(Module { name: model.behavior(*p).name.clone(), state });
+                }
+                if options.method == Method::Modular {
+                    per
+                } else {
+                    let mut state: Vec<StateVar> = Vec::new();
+                    for s in per.into_iter().flat_map(|m| m.state) {
+                        if !state.iter().any(|x| x.var == s.var) {
+                            state.push(s);
+                        }
+                    }
+                    state.sort_by_key(|s| s.var);
+                    vec![Module { name: behavior.to_string(), state }]
+                }
+            }
+        };
+        for m in &modules {
+            for s in &m.state {
+                if options.method != Method::Composite && s.sensor.is_none() {
+                    return Err(format!("`{}` reads `{}`, which is not a simulator sensor", m.name, s.name));
+                }
+                if s.terms.is_empty() && options.encoding != Encoding::Crisp {
+                    return Err(format!("`{}` has no terms; use the crisp encoding", s.name));
+                }
+            }
+        }
+        let targets: Vec<ActionTarget> = match options.method {
+            Method::Composite => {
+                let d = plan
+                    .variables
+                    .iter()
+                    .position(|v| v.name == model.var(doa).name)
+                    .ok_or("the plan lost the DOA variable")? as u32;
+                let terms = plan.terms_of(d);
+                children
+                    .iter()
+                    .map(|c| ActionTarget {
+                        name: model.behavior(*c).name.clone(),
+                        terms: terms.iter().map(|t| t.name.clone()).collect(),
+                        values: terms.iter().map(centroid).collect(),
+                        motor: None,
+                    })
+                    .collect()
+            }
+            Method::Monolithic | Method::Modular => {
+                let motors = ["steer_yaw", "steer_pitch", "steer_speed"];
+                let mut out = Vec::new();
+                for &o in &plan.outputs {
+                    let v = plan.var(o);
+                    let Some(m) = motors.iter().position(|n| *n == v.name) else { continue };
+                    if m == 1 && task.dim == crate::sim::Dim::D2 {
+                        continue;
+                    }
+                    let terms = plan.terms_of(o);
+                    out.push(ActionTarget {
+                        name: v.name.clone(),
+                        terms: terms.iter().map(|t| t.name.clone()).collect(),
+                        values: terms.iter().map(centroid).collect(),
+                        motor: Some(m),
+                    });
+                }
+                if out.is_empty() {
+                    return Err(
+                        "the primitives have none of the motor outputs steer_yaw, steer_pitch, steer_speed"
+                            .into(),
+                    );
+                }
+                out
+            }
+        };
+        let counts: Vec<usize> = targets.iter().map(|t| t.terms.len()).collect();
+        let mut actions = product(&counts);
+        let all_actions = actions.len();
+        if options.method == Method::Composite && options.prune {
+            // Keep actions giving some child the DOA term of largest centroid (table A.1).
+            let top = targets[0]
+                .values
+                .iter()
+                .enumerate()
+                .fold(0, |best, (k, v)| if *v > targets[0].values[best] { k } else { best })
+                as u16;
+            actions.retain(|a| a.contains(&top));
+        }
+        if actions.is_empty() || actions.len() > 100_000 {
+            return Err(format!("{} actions: too many or none to learn over", actions.len()));
+        }
+        Ok(Problem {
+            method: options.method,
+            task,
+            encoding: options.encoding,
+            behavior: behavior.to_string(),
+            level: if options.method == Method::Composite { level.to_string() } else { String::new() },
+            plan,
+            modules,
+            targets,
+            actions,
+            all_actions,
+        })
+    }
+}

@@ -1,0 +1,118 @@
+//! Reinforcement learning end to end: Sarsa(λ) learns a small known task (a corridor) to its
+//! optimal return; composite RL on CA-GS runs, is a function of its seed, and a run resumed from a
+//! checkpoint ends exactly where an uninterrupted one does.
+
+use std::sync::Arc;
+
+use fzb::MemoryFiles;
+use fzb::rl::{self, Checkpoint, Config, Encoding, Learner, Method, Options, Params, Problem};
+use fzb::sim::{self, Subset, Task};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// A corridor of 6 cells, start in 0, goal in 5; actions left/right; −1 per step. One-hot state.
+/// The optimal return is −5; Sarsa(λ) with the seed's parameters (and a larger α, so the test is
+/// fast) must learn a greedy policy that walks straight to the goal.
+#[test]
+fn sarsa_learns_a_corridor() {
+    let n = 6;
+    let one_hot = |s: usize| (0..n).map(|i| if i == s { 1.0 } else { 0.0 }).collect::<Vec<f64>>();
+    let params = Params { alpha: 0.1, epsilon: 0.1, ..Params::default() };
+    let mut l = Learner::new(n, 2, params, 7);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut scratch = l.scratch();
+    for _ in 0..300 {
+        let mut tr = l.traces();
+        let mut s = 0;
+        l.q_values(&one_hot(s), &mut scratch);
+        let mut a = l.choose(&scratch.q, &mut rng);
+        l.mark(&mut tr, &one_hot(s), a, &mut scratch);
+        for _ in 0..200 {
+            s = if a == 1 { s + 1 } else { s.saturating_sub(1) };
+            if s == n - 1 {
+                l.learn(&mut tr, -1.0, None);
+                break;
+            }
+            l.q_values(&one_hot(s), &mut scratch);
+            a = l.choose(&scratch.q, &mut rng);
+            l.learn(&mut tr, -1.0, Some(scratch.q[a]));
+            l.mark(&mut tr, &one_hot(s), a, &mut scratch);
+        }
+    }
+    // Greedy return.
+    let (mut s, mut ret) = (0, 0.0);
+    for _ in 0..50 {
+        l.q_values(&one_hot(s), &mut scratch);
+        s = if Learner::greedy(&scratch.q) == 1 { s + 1 } else { s.saturating_sub(1) };
+        ret -= 1.0;
+        if s == n - 1 {
+            break;
+        }
+    }
+    assert_eq!(ret, -5.0, "the greedy policy walks straight to the goal");
+}
+
+fn problem(method: Method, level: &str) -> Arc<Problem> {
+    let files = MemoryFiles::default();
+    let text = std::fs::read_to_string("examples/ca_gs.fzb").unwrap();
+    let files = files.with("ca_gs.fzb", text);
+    let options = Options { method, encoding: Encoding::Terms, prune: true, hierarchy: None };
+    Arc::new(
+        Problem::new("ca_gs.fzb", &files, "ca_gs", level, Task::parse("ca-gs-2d").unwrap(), &options)
+            .unwrap(),
+    )
+}
+
+fn envs(subset: Subset) -> Vec<sim::Environment> {
+    sim::fold_indices(0, subset)
+        .into_iter()
+        .take(2)
+        .map(|i| {
+            let text = std::fs::read_to_string(format!("data/envs/ca-gs-2d/ca-gs-2d-{i:02}.json")).unwrap();
+            sim::Environment::from_json(&text).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn action_sets_follow_table_a1() {
+    let p = problem(Method::Composite, "small");
+    assert_eq!((p.all_actions, p.actions.len()), (25, 9), "CA-GS, two levels: 25 actions, 9 pruned");
+    assert_eq!(p.modules[0].inputs(Encoding::Terms), 10, "two priorities × five terms");
+    let m = problem(Method::Monolithic, "");
+    // Table A.1 says 35 (the seed's 7 yaw terms × 5 speed terms); std::terms' steer_yaw has 5.
+    assert_eq!(m.actions.len(), 25, "CA-GS, one level, 2-D: 5 yaw × 5 speed terms");
+    let modular = problem(Method::Modular, "");
+    assert_eq!(modular.modules.len(), 2);
+}
+
+#[test]
+fn a_resumed_run_equals_an_uninterrupted_one() {
+    let p = problem(Method::Composite, "small");
+    let (train, validation, test) = (envs(Subset::Train), envs(Subset::Validation), envs(Subset::Test));
+    let config = Config { updates: 300, snapshot_every: 100, ..Config::default() };
+    let mut checkpoints: Vec<Checkpoint> = Vec::new();
+    let whole =
+        rl::run(&p, &config, &train, &validation, &test, None, &mut |c| checkpoints.push(c.clone())).unwrap();
+    assert_eq!(whole.curve.len(), 3);
+    assert!(whole.test > 100.0, "the reused children reach the goal: {}", whole.test);
+    let middle = checkpoints[0].clone();
+    // Through JSON, as the CLI stores it.
+    let middle: Checkpoint = serde_json::from_str(&serde_json::to_string(&middle).unwrap()).unwrap();
+    let resumed = rl::run(&p, &config, &train, &validation, &test, Some(middle), &mut |_| {}).unwrap();
+    assert_eq!(resumed, whole);
+}
+
+#[test]
+fn monolithic_and_modular_runs_learn_and_export() {
+    for method in [Method::Monolithic, Method::Modular] {
+        let p = problem(method, "");
+        let (train, validation, test) = (envs(Subset::Train), envs(Subset::Validation), envs(Subset::Test));
+        let config = Config { updates: 200, snapshot_every: 100, ..Config::default() };
+        let out = rl::run(&p, &config, &train, &validation, &test, None, &mut |_| {}).unwrap();
+        assert!(out.validation.is_finite() && out.test.is_finite());
+        let rows = rl::export::table(&p, &out.best).unwrap();
+        assert_eq!(rows.len(), 7 * 5 * 7 * 5, "collision and goal direction × time terms");
+        assert!(rl::export::csv(&p, &rows).starts_with("time_to_collision,"));
+    }
+}
