@@ -61,6 +61,8 @@ pub(super) struct FlatState {
     /// Per output: the value of the previous evaluation (`lock-previous`).
     previous: Vec<f64>,
     buf: Vec<f64>,
+    /// Per output: its grid's sample points.
+    xs: Vec<Vec<f64>>,
 }
 
 impl FlatState {
@@ -130,6 +132,14 @@ impl FlatState {
             order: Vec::with_capacity(max_rules),
             previous: vec![f64::NAN; plan.outputs.len()],
             buf: vec![0.0; max_n as usize],
+            xs: plan
+                .outputs
+                .iter()
+                .map(|v| {
+                    let g = plan.var(*v).output.as_ref().expect("outputs have a spec").grid;
+                    (0..g.n as usize).map(|i| g.point(i)).collect()
+                })
+                .collect(),
             flat: flat.clone(),
         }
     }
@@ -430,11 +440,7 @@ impl Engine {
         let compat = st.flat.compat;
         let value = match (fo.defuzzifier, compat) {
             (FlatDefuzzifier::Centroid, _) => {
-                let (mut s0, mut s1) = (0.0, 0.0);
-                for (i, &m) in y.iter().enumerate().take(hi).skip(lo) {
-                    s0 += m;
-                    s1 += grid.point(i) * m;
-                }
+                let (s0, s1) = moments(&y[lo..hi], &st.xs[k][lo..hi]);
                 s1 / s0
             }
             (FlatDefuzzifier::Bisector, Compat::Fuzzylite8) => bisector8(y, grid),
@@ -491,14 +497,18 @@ fn sample_all(
         let imp = a.implication;
         let d = a.degree;
         match (imp, aggregation) {
+            // Comparisons rather than `f64::min`/`max` so the loops vectorize; samples and
+            // degrees here are not nan (nan degrees are 0, samples of nan are 0).
             (TNorm::Min, SNorm::Max) => {
                 for (o, &m) in out[s..e].iter_mut().zip(&samples[s..e]) {
-                    *o = o.max(m.min(d));
+                    let c = if m < d { m } else { d };
+                    *o = if *o > c { *o } else { c };
                 }
             }
             (TNorm::Product, SNorm::Max) => {
                 for (o, &m) in out[s..e].iter_mut().zip(&samples[s..e]) {
-                    *o = o.max(d * m);
+                    let c = d * m;
+                    *o = if *o > c { *o } else { c };
                 }
             }
             _ => {
@@ -509,6 +519,24 @@ fn sample_all(
         }
     }
     if lo >= hi { (0, 0) } else { (lo, hi) }
+}
+
+/// `(Σ y_i, Σ x_i y_i)` with four independent sums (the serial sum is latency-bound).
+fn moments(y: &[f64], x: &[f64]) -> (f64, f64) {
+    let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+    let (yc, xc) = (y.chunks_exact(4), x.chunks_exact(4));
+    let (yr, xr) = (yc.remainder(), xc.remainder());
+    for (yy, xx) in yc.zip(xc) {
+        for j in 0..4 {
+            a[j] += yy[j];
+            b[j] += xx[j] * yy[j];
+        }
+    }
+    for (yy, xx) in yr.iter().zip(xr) {
+        a[0] += yy;
+        b[0] += xx * yy;
+    }
+    ((a[0] + a[1]) + (a[2] + a[3]), (b[0] + b[1]) + (b[2] + b[3]))
 }
 
 /// pyfuzzylite 8: the sample(s) where the cumulative area is closest to half (mean of ties).
