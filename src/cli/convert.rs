@@ -1,16 +1,188 @@
-//! `fzb convert IN OUT` between .fzb, FLL and FCL (issue 4).
+//! `fzb convert IN OUT` between .fzb, FLL and FCL; and loading any engine file for `fzb eval`.
+//!
+//! The formats come from the extensions. FLL and FCL are read into an interop engine; a `.fzb`
+//! file is checked and its hierarchy compiled, then raised to an engine (single-ruleset
+//! hierarchies only). The engine is written in the target format; what the target cannot
+//! express is an error, what it changes a warning, both as diagnostics of the input file.
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
+
+use fzb::interop::{self, Format, ImportOptions};
+use fzb::plan::{Compat, Plan};
+use fzb::{Diagnostic, Severity, SourceMap};
+
+use super::{Color, DiagnosticFlags, DiagnosticOutput, Disk, fail, load_plan, write_out};
 
 #[derive(clap::Args)]
 pub struct ConvertArgs {
     /// The engine to convert (.fzb, .fll or .fcl).
     input: String,
-    /// Where to write it; the extension chooses the format.
+    /// Where to write it; the extension chooses the format (.fzb, .fll or .fcl).
     output: String,
+    /// The hierarchy of a .fzb input (default: the first in the file).
+    #[arg(long)]
+    hierarchy: Option<String>,
+    #[command(flatten)]
+    import: ImportFlags,
+    #[command(flatten)]
+    diagnostics: DiagnosticFlags,
+}
+
+/// How FLL and FCL files are read (see docs/interop.md).
+#[derive(clap::Args, Clone)]
+pub struct ImportFlags {
+    /// Whose definitions to follow where fuzzylite versions differ: fuzzylite 7/8 (default),
+    /// or fuzzylite 6's C++ rule-firing threshold and MeanOfMaximum.
+    #[arg(long, value_parser = ["fuzzylite8", "fuzzylite6"], default_value = "fuzzylite8")]
+    compat: String,
+    /// Leave Takagi-Sugeno outputs out (warning each) and run the Mamdani part of the engine.
+    #[arg(long)]
+    skip_takagi_sugeno: bool,
+}
+
+impl ImportFlags {
+    fn options(&self) -> ImportOptions {
+        ImportOptions {
+            compat: Compat::from_keyword(&self.compat).unwrap_or_default(),
+            skip_takagi_sugeno: self.skip_takagi_sugeno,
+        }
+    }
+}
+
+/// Prints diagnostics of files in `sources` as the flags say.
+pub(super) fn print(diags: &[Diagnostic], sources: &SourceMap, output: &DiagnosticOutput) {
+    if diags.is_empty() {
+        return;
+    }
+    let color = match output.color {
+        Color::Always => true,
+        Color::Never => false,
+        Color::Auto => std::io::stderr().is_terminal(),
+    };
+    match output.format {
+        super::Format::Json => print!("{}", fzb::render::json(diags, sources)),
+        super::Format::Short => eprint!("{}", fzb::render::short(diags, sources)),
+        super::Format::Human => eprint!("{}", fzb::render::human(diags, sources, color)),
+    }
+}
+
+fn errors(diags: &[Diagnostic]) -> usize {
+    diags.iter().filter(|d| d.severity == Severity::Error).count()
+}
+
+fn has_errors(file: &str, diags: &[Diagnostic]) -> ExitCode {
+    let n = errors(diags);
+    fail(format!("`{file}` has {n} error{}", if n == 1 { "" } else { "s" }))
+}
+
+fn read(path: &str) -> Result<Vec<u8>, ExitCode> {
+    std::fs::read(path).map_err(|e| fail(format!("cannot read `{path}`: {e}")))
+}
+
+fn stem(path: &str) -> String {
+    std::path::Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or("engine").to_string()
+}
+
+/// An imported FLL or FCL engine with its source.
+fn import(
+    path: &str,
+    format: Format,
+    flags: &ImportFlags,
+    out: &DiagnosticOutput,
+) -> Result<interop::Imported, ExitCode> {
+    let bytes = read(path)?;
+    let imported = interop::import(path, &bytes, format, &flags.options());
+    print(&imported.diagnostics, &imported.sources, out);
+    if imported.engine.is_none() {
+        return Err(has_errors(path, &imported.diagnostics));
+    }
+    Ok(imported)
+}
+
+/// The plan of any engine file `fzb eval` takes: .fzb (a hierarchy), .fll, .fcl.
+pub(super) fn load_engine_plan(
+    path: &str,
+    hierarchy: Option<&str>,
+    flags: &ImportFlags,
+    out: &DiagnosticOutput,
+) -> Result<Plan, ExitCode> {
+    match Format::of_path(path) {
+        Some(f @ (Format::Fll | Format::Fcl)) => {
+            if hierarchy.is_some() {
+                return Err(fail(format!(
+                    "`--hierarchy` selects a hierarchy of a .fzb file; `{path}` is {}",
+                    f.name()
+                )));
+            }
+            let imported = import(path, f, flags, out)?;
+            let engine = imported.engine.as_ref().expect("import succeeded");
+            Ok(interop::to_plan(engine, &imported.sources, &stem(path)))
+        }
+        _ => load_plan(path, hierarchy, out),
+    }
 }
 
 pub fn run(args: &ConvertArgs) -> ExitCode {
-    let _ = (&args.input, &args.output);
-    super::fail("`fzb convert` is not implemented yet")
+    let out = args.diagnostics.output();
+    let (Some(from), Some(to)) = (Format::of_path(&args.input), Format::of_path(&args.output)) else {
+        let bad = if Format::of_path(&args.input).is_none() { &args.input } else { &args.output };
+        return fail(format!("`{bad}`: the extension must be .fzb, .fll or .fcl"));
+    };
+    if from == to && from == Format::Fzb {
+        return fail("both files are .fzb: nothing to convert");
+    }
+    let mut warnings = Vec::new();
+    let (engine, sources) = match from {
+        Format::Fll | Format::Fcl => {
+            if args.hierarchy.is_some() {
+                return fail(format!(
+                    "`--hierarchy` selects a hierarchy of a .fzb file; `{}` is {}",
+                    args.input,
+                    from.name()
+                ));
+            }
+            match import(&args.input, from, &args.import, &out) {
+                Ok(i) => (i.engine.expect("import succeeded"), i.sources),
+                Err(code) => return code,
+            }
+        }
+        Format::Fzb => {
+            let checked = fzb::check(&args.input, &Disk);
+            super::print_diagnostics(&checked, &out);
+            let Some(model) = &checked.model else { return has_errors(&args.input, &checked.diagnostics) };
+            let plan = match fzb::plan::compile_named(model, &checked.sources, args.hierarchy.as_deref()) {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            };
+            match interop::from_plan(&plan, &checked.sources) {
+                Ok((e, w)) => {
+                    warnings = w;
+                    (e, checked.sources)
+                }
+                Err(diags) => {
+                    print(&diags, &checked.sources, &out);
+                    return has_errors(&args.input, &diags);
+                }
+            }
+        }
+    };
+    let (text, mut diags) = match to {
+        Format::Fll => interop::to_fll(&engine),
+        Format::Fcl => interop::to_fcl(&engine, &sources),
+        Format::Fzb => interop::to_fzb(&engine, &sources, &args.input),
+    };
+    warnings.append(&mut diags);
+    let diags = warnings;
+    print(&diags, &sources, &out);
+    if errors(&diags) > 0 {
+        let n = errors(&diags);
+        return fail(format!(
+            "{} cannot express `{}` ({n} problem{}); nothing written",
+            to.name(),
+            args.input,
+            if n == 1 { "" } else { "s" }
+        ));
+    }
+    write_out(Some(&args.output), &text)
 }

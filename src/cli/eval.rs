@@ -1,16 +1,20 @@
-//! `fzb eval`: run a hierarchy on crisp inputs given on the command line or in a CSV file.
+//! `fzb eval`: run a hierarchy or an imported engine (.fll, .fcl) on crisp inputs given on the
+//! command line, in a CSV file, or in an FLD file (`--fld`, with `--check` against its outputs).
 
 use std::process::ExitCode;
 
+use fzb::SourceMap;
 use fzb::engine::{Engine, Trace};
+use fzb::interop::fld;
 use fzb::operators::Modulation;
-use fzb::plan::{FORMAT_VERSION, Plan};
+use fzb::plan::{FLAT_FORMAT_VERSION, FORMAT_VERSION, Plan};
 
-use super::{DiagnosticFlags, fail, load_plan, write_out};
+use super::convert::{ImportFlags, load_engine_plan, print};
+use super::{DiagnosticFlags, fail, write_out};
 
 #[derive(clap::Args)]
 pub struct EvalArgs {
-    /// A .fzb file, or a plan written by `fzb compile --emit json`.
+    /// A .fzb file, an FLL (.fll) or FCL (.fcl) engine, or a plan written by `fzb compile --emit json`.
     file: String,
     /// The hierarchy (default: the first in the file).
     #[arg(long)]
@@ -28,14 +32,27 @@ pub struct EvalArgs {
     #[arg(long)]
     trace: bool,
     /// Evaluate every row of a CSV file (header: input names); writes inputs then outputs.
-    #[arg(long, value_name = "IN.csv")]
+    #[arg(long, value_name = "IN.csv", conflicts_with = "fld")]
     csv: Option<String>,
+    /// Evaluate every row of a FuzzyLite Dataset (columns named as the inputs; others are
+    /// ignored); writes FLD: inputs then outputs, 9 decimals.
+    #[arg(long, value_name = "IN.fld")]
+    fld: Option<String>,
+    /// With --fld: compare the outputs with the file's output columns; exit 1 if any differs by
+    /// more than --tolerance (nothing is written unless --output is given).
+    #[arg(long, requires = "fld")]
+    check: bool,
+    /// The largest difference --check accepts.
+    #[arg(long, default_value_t = 1e-6, requires = "check")]
+    tolerance: f64,
     /// Write the results here instead of standard output.
     #[arg(short, long)]
     output: Option<String>,
     /// Print the crisp inputs, one per line: `NAME MIN MAX`.
     #[arg(long)]
     list_inputs: bool,
+    #[command(flatten)]
+    import: ImportFlags,
     #[command(flatten)]
     diagnostics: DiagnosticFlags,
 }
@@ -46,9 +63,9 @@ fn read_plan(args: &EvalArgs) -> Result<Plan, ExitCode> {
             .map_err(|e| fail(format!("cannot read `{}`: {e}", args.file)))?;
         let plan: Plan =
             serde_json::from_str(&text).map_err(|e| fail(format!("`{}` is not a plan: {e}", args.file)))?;
-        if plan.format_version != FORMAT_VERSION {
+        if plan.format_version != FORMAT_VERSION && plan.format_version != FLAT_FORMAT_VERSION {
             return Err(fail(format!(
-                "`{}` is plan format {}, this fzb reads format {FORMAT_VERSION}; recompile it",
+                "`{}` is plan format {}, this fzb reads formats {FORMAT_VERSION} and {FLAT_FORMAT_VERSION}; recompile it",
                 args.file, plan.format_version
             )));
         }
@@ -65,7 +82,7 @@ fn read_plan(args: &EvalArgs) -> Result<Plan, ExitCode> {
         }
         return Ok(plan);
     }
-    load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output())
+    load_engine_plan(&args.file, args.hierarchy.as_deref(), &args.import, &args.diagnostics.output())
 }
 
 pub fn run(args: &EvalArgs) -> ExitCode {
@@ -85,9 +102,10 @@ pub fn run(args: &EvalArgs) -> ExitCode {
         return write_out(None, &text);
     }
     let mut engine = Engine::new(plan);
-    match &args.csv {
-        Some(path) => batch(&mut engine, path, args.output.as_deref()),
-        None => single(&mut engine, args),
+    match (&args.csv, &args.fld) {
+        (Some(path), _) => batch(&mut engine, path, args.output.as_deref()),
+        (None, Some(path)) => fld_batch(&mut engine, path, args),
+        (None, None) => single(&mut engine, args),
     }
 }
 
@@ -138,8 +156,11 @@ fn single(engine: &mut Engine, args: &EvalArgs) -> ExitCode {
     let plan = engine.plan();
     let outputs: Vec<(&str, f64)> =
         plan.outputs.iter().zip(engine.outputs()).map(|(v, x)| (plan.var(*v).name.as_str(), *x)).collect();
-    let doas: Vec<(&str, f64)> =
-        plan.behaviors.iter().zip(engine.doas()).map(|(b, x)| (b.name.as_str(), *x)).collect();
+    // An imported engine has no hierarchy, so no DOAs to show.
+    let doas: Vec<(&str, f64)> = match plan.flat {
+        Some(_) => Vec::new(),
+        None => plan.behaviors.iter().zip(engine.doas()).map(|(b, x)| (b.name.as_str(), *x)).collect(),
+    };
     let priorities: Vec<(&str, f64)> = plan
         .behaviors
         .iter()
@@ -169,7 +190,9 @@ fn single(engine: &mut Engine, args: &EvalArgs) -> ExitCode {
         }
     };
     section(&mut text, "outputs", &outputs);
-    section(&mut text, "doa", &doas);
+    if !doas.is_empty() {
+        section(&mut text, "doa", &doas);
+    }
     if !priorities.is_empty() {
         section(&mut text, "priorities", &priorities);
     }
@@ -283,4 +306,150 @@ fn batch(engine: &mut Engine, path: &str, out: Option<&str>) -> ExitCode {
         csv.push('\n');
     }
     write_out(out, &csv)
+}
+
+/// The worst rows of a `--check`, kept sorted by decreasing error.
+const WORST: usize = 5;
+
+fn fld_batch(engine: &mut Engine, path: &str, args: &EvalArgs) -> ExitCode {
+    let text = match std::fs::read(path) {
+        Ok(t) => t,
+        Err(e) => return fail(format!("cannot read `{path}`: {e}")),
+    };
+    let text = match String::from_utf8(text) {
+        Ok(t) => t,
+        Err(_) => return fail(format!("`{path}` is not UTF-8 text")),
+    };
+    let mut sources = SourceMap::new();
+    let file = sources.add(path, text.clone());
+    let table = match fld::read(&text, file) {
+        Ok(t) => t,
+        Err(diags) => {
+            print(&diags, &sources, &args.diagnostics.output());
+            return fail(format!("`{path}` is not a valid FLD file"));
+        }
+    };
+    let plan = engine.plan().clone();
+    let mut index = Vec::new();
+    for &v in &plan.inputs {
+        let name = &plan.var(v).name;
+        match table.column(name) {
+            Some(i) => index.push(i),
+            None => {
+                return fail(format!(
+                    "`{path}` has no column `{name}`; its columns are {} (every input must be one)",
+                    table.names.join(", ")
+                ));
+            }
+        }
+    }
+    let expected: Vec<Option<usize>> =
+        plan.outputs.iter().map(|v| table.column(&plan.var(*v).name)).collect();
+    if args.check && expected.iter().all(Option::is_none) {
+        return fail(format!(
+            "`{path}` has no column of an output ({}): nothing to check",
+            names(&plan, &plan.outputs)
+        ));
+    }
+    let mut out = String::new();
+    let header: Vec<&str> =
+        plan.inputs.iter().chain(&plan.outputs).map(|v| plan.var(*v).name.as_str()).collect();
+    out.push_str(&header.join(" "));
+    out.push('\n');
+    let mut inputs = vec![0.0; plan.inputs.len()];
+    let mut values = Vec::with_capacity(plan.inputs.len() + plan.outputs.len());
+    // (error, row, output, computed) of the worst rows; errors per output.
+    let mut worst: Vec<(f64, usize, usize, f64)> = Vec::new();
+    let mut max_error = vec![0.0f64; plan.outputs.len()];
+    let mut failing = 0usize;
+    engine.reset();
+    for (r, row) in table.rows.iter().enumerate() {
+        for (k, &i) in index.iter().enumerate() {
+            inputs[k] = row[i];
+        }
+        if let Err(e) = engine.eval(&inputs) {
+            return fail(format!("`{path}` line {}: {e}", table.lines[r]));
+        }
+        values.clear();
+        values.extend_from_slice(&inputs);
+        values.extend_from_slice(engine.outputs());
+        out.push_str(&fld::line(&values));
+        if args.check {
+            let mut row_fails = false;
+            for (k, col) in expected.iter().enumerate() {
+                let Some(c) = col else { continue };
+                let err = difference(engine.outputs()[k], row[*c]);
+                max_error[k] = max_error[k].max(err);
+                if err > args.tolerance {
+                    row_fails = true;
+                    let at = worst.partition_point(|w| w.0 >= err);
+                    if at < WORST {
+                        worst.insert(at, (err, r, k, engine.outputs()[k]));
+                        worst.truncate(WORST);
+                    }
+                }
+            }
+            failing += row_fails as usize;
+        }
+    }
+    if !args.check {
+        return write_out(args.output.as_deref(), &out);
+    }
+    if args.output.is_some() {
+        let code = write_out(args.output.as_deref(), &out);
+        if code != ExitCode::SUCCESS {
+            return code;
+        }
+    }
+    let mut report = String::new();
+    for (k, col) in expected.iter().enumerate() {
+        let name = &plan.var(plan.outputs[k]).name;
+        match col {
+            Some(_) => report.push_str(&format!("{name}: max error {:.3e}\n", max_error[k])),
+            None => report.push_str(&format!("{name}: no column in `{path}`, not checked\n")),
+        }
+    }
+    let rows = table.rows.len();
+    if failing == 0 {
+        println!("{report}ok: {rows} rows of `{path}` within {:e}", args.tolerance);
+        return ExitCode::SUCCESS;
+    }
+    let mut text = format!(
+        "{report}{failing} of {rows} rows of `{path}` differ by more than {:e}; the worst:\n",
+        args.tolerance
+    );
+    for (err, r, k, got) in &worst {
+        let row = &table.rows[*r];
+        let shown: Vec<String> = index
+            .iter()
+            .zip(&plan.inputs)
+            .map(|(i, v)| format!("{}={}", plan.var(*v).name, fld::format_value(row[*i])))
+            .collect();
+        let expect = expected[*k].map_or(f64::NAN, |c| row[c]);
+        text.push_str(&format!(
+            "  line {}: {} -> {} = {} expected {} (error {:.3e})\n",
+            table.lines[*r],
+            shown.join(" "),
+            plan.var(plan.outputs[*k]).name,
+            fld::format_value(*got),
+            fld::format_value(expect),
+            err
+        ));
+    }
+    eprint!("{text}");
+    ExitCode::FAILURE
+}
+
+fn names(plan: &Plan, vars: &[u32]) -> String {
+    vars.iter().map(|v| plan.var(*v).name.as_str()).collect::<Vec<_>>().join(", ")
+}
+
+/// |a − b|, with `nan` equal to `nan` and infinitely far from any number.
+fn difference(a: f64, b: f64) -> f64 {
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => 0.0,
+        (false, false) if a == b => 0.0,
+        (false, false) => (a - b).abs(),
+        _ => f64::INFINITY,
+    }
 }

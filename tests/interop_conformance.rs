@@ -1,0 +1,316 @@
+//! Conformance with fuzzylite and jFuzzyLogic on the shared reference data, read in place.
+//!
+//! The data (GPL/LGPL test vectors, never copied into this repository) is found through
+//! `FZB_REFERENCE` (default `../shared/reference` from the crate root). Where it is absent each
+//! test says so and passes, unless `FZB_REQUIRE_REFERENCE=1` (set by `.ci/run`), which makes a
+//! missing directory a failure. Each suite prints its table of examples × max error; see them
+//! with `cargo test --test interop_conformance -- --nocapture --test-threads 1`.
+//!
+//! - every pyfuzzylite 8 example (Mamdani, the Mamdani outputs of hybrid engines, `terms/`)
+//!   within 1e-6 of its `.fld`, except `terms/discrete` (its `.fll` rounds the points to 3
+//!   decimals; the reference README measures 7.6e-5): 1e-4;
+//! - every fuzzylite 6 C++ example within 1e-6 under `Compat::Fuzzylite6`; without it the table
+//!   shows how far fuzzylite 8's semantics are from those vectors;
+//! - every jFuzzyLogic FCL file parses; those fzb supports import; `tests/tipper.fcl` matches
+//!   `tipper.txt` within 1e-3, the `junit_*` tables of memberships and of `junit_tipper` exactly
+//!   (as jFuzzyLogic's tests compare them: round(100 x)).
+
+use std::path::{Path, PathBuf};
+
+use fzb::engine::Engine;
+use fzb::interop::{self, Format, ImportOptions, fld};
+use fzb::plan::{Compat, Plan};
+use fzb::{Severity, SourceMap};
+
+/// The reference directory, or `None` (after saying why) when the tests should skip.
+fn reference() -> Option<PathBuf> {
+    let dir = std::env::var("FZB_REFERENCE").unwrap_or_else(|_| "../shared/reference".into());
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    if path.is_dir() {
+        return Some(path);
+    }
+    let required = std::env::var("FZB_REQUIRE_REFERENCE").is_ok_and(|v| v == "1");
+    assert!(!required, "FZB_REQUIRE_REFERENCE=1 but the reference data is not at {}", path.display());
+    eprintln!("skipping: no reference data at {} (set FZB_REFERENCE to its directory)", path.display());
+    None
+}
+
+fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else { continue };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == ext) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn plan_of(path: &Path, options: &ImportOptions) -> Result<Plan, String> {
+    let format = Format::of_path(&path.to_string_lossy()).expect("an FLL or FCL file");
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let name = path.to_string_lossy();
+    let imported = interop::import(&name, &bytes, format, options);
+    match &imported.engine {
+        Some(e) => Ok(interop::to_plan(e, &imported.sources, "engine")),
+        None => Err(fzb::render::short(&imported.diagnostics, &imported.sources)),
+    }
+}
+
+/// Per output of the plan that the table has: the largest |computed − expected| (nan = nan).
+fn max_errors(plan: Plan, table: &fld::Table) -> Vec<(String, f64)> {
+    let inputs: Vec<usize> =
+        plan.inputs.iter().map(|v| table.column(&plan.var(*v).name).expect("an input column")).collect();
+    let outputs: Vec<(String, Option<usize>)> =
+        plan.outputs.iter().map(|v| (plan.var(*v).name.clone(), table.column(&plan.var(*v).name))).collect();
+    let mut engine = Engine::new(plan);
+    let mut worst = vec![0.0f64; outputs.len()];
+    let mut x = vec![0.0; inputs.len()];
+    for row in &table.rows {
+        for (k, &c) in inputs.iter().enumerate() {
+            x[k] = row[c];
+        }
+        engine.eval(&x).expect("evaluates");
+        for (k, (_, col)) in outputs.iter().enumerate() {
+            let Some(c) = col else { continue };
+            let (a, b) = (engine.outputs()[k], row[*c]);
+            let e = match (a.is_nan(), b.is_nan()) {
+                (true, true) => 0.0,
+                (false, false) => (a - b).abs(),
+                _ => f64::INFINITY,
+            };
+            worst[k] = worst[k].max(e);
+        }
+    }
+    outputs.into_iter().zip(worst).filter(|((_, c), _)| c.is_some()).map(|((n, _), e)| (n, e)).collect()
+}
+
+fn read_table(path: &Path) -> fld::Table {
+    let text = std::fs::read_to_string(path).unwrap();
+    fld::read(&text, fzb::FileId(0)).unwrap_or_else(|_| panic!("{} is an FLD file", path.display()))
+}
+
+struct Row {
+    example: String,
+    compat: &'static str,
+    errors: Vec<(String, f64)>,
+    tolerance: Option<f64>,
+}
+
+impl Row {
+    fn max(&self) -> f64 {
+        self.errors.iter().map(|e| e.1).fold(0.0, f64::max)
+    }
+    fn ok(&self) -> bool {
+        self.tolerance.is_none_or(|t| self.max() <= t)
+    }
+}
+
+fn print_table(title: &str, rows: &[Row]) {
+    let mut s = format!("\n{title}\n");
+    s.push_str(&format!(
+        "{:<44} {:<11} {:<26} {:>10} {:>10}  result\n",
+        "example", "semantics", "outputs", "max error", "tolerance"
+    ));
+    for r in rows {
+        let outputs: Vec<&str> = r.errors.iter().map(|e| e.0.as_str()).collect();
+        let tol = r.tolerance.map_or("(info)".to_string(), |t| format!("{t:.0e}"));
+        let verdict = if r.tolerance.is_none() {
+            ""
+        } else if r.ok() {
+            "ok"
+        } else {
+            "FAIL"
+        };
+        s.push_str(&format!(
+            "{:<44} {:<11} {:<26} {:>10.2e} {:>10}  {verdict}\n",
+            r.example,
+            r.compat,
+            outputs.join(","),
+            r.max(),
+            tol
+        ));
+    }
+    println!("{s}");
+}
+
+fn run_fll(dir: &Path, base: &Path, compat: Compat, tolerance: impl Fn(&str) -> Option<f64>) -> Vec<Row> {
+    let options = ImportOptions { compat, skip_takagi_sugeno: true };
+    files(dir, "fll")
+        .into_iter()
+        .map(|fll_path| {
+            let example =
+                fll_path.strip_prefix(base).unwrap().with_extension("").to_string_lossy().into_owned();
+            let plan = plan_of(&fll_path, &options).unwrap_or_else(|e| panic!("{example} imports:\n{e}"));
+            let table = read_table(&fll_path.with_extension("fld"));
+            Row {
+                tolerance: tolerance(&example),
+                compat: compat.keyword(),
+                errors: max_errors(plan, &table),
+                example,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn pyfuzzylite_examples_match_their_fld() {
+    let Some(r) = reference() else { return };
+    let base = r.join("fuzzylite/pyfuzzylite/fuzzylite/examples");
+    let rows = run_fll(&base, &base, Compat::Fuzzylite8, |e| {
+        // README caveat 6: discrete.fll rounds its points to 3 decimals (7.6e-5 from its .fld).
+        Some(if e == "terms/discrete" { 1e-4 } else { 1e-6 })
+    });
+    print_table("pyfuzzylite 8 examples vs their .fld (fzb --compat fuzzylite8)", &rows);
+    assert!(rows.len() >= 31, "expected 11 engines and 20 term examples, found {}", rows.len());
+    for kind in ["mamdani/", "hybrid/", "terms/"] {
+        assert!(rows.iter().any(|r| r.example.starts_with(kind)), "no {kind} examples");
+    }
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
+    assert!(failed.is_empty(), "beyond tolerance: {failed:?}");
+}
+
+#[test]
+fn fuzzylite6_examples_match_under_the_compatibility_option() {
+    let Some(r) = reference() else { return };
+    let base = r.join("fuzzylite/examples");
+    let mut rows = run_fll(&base, &base, Compat::Fuzzylite6, |_| Some(1e-6));
+    assert_eq!(rows.len(), 11, "the 11 C++ examples");
+    let failed: Vec<String> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.clone()).collect();
+    // For comparison: the same vectors under fuzzylite 8's semantics (README caveats 2 and 3).
+    rows.extend(run_fll(&base, &base, Compat::Fuzzylite8, |_| None));
+    print_table("fuzzylite 6 (C++) examples vs their .fld", &rows);
+    assert!(failed.is_empty(), "beyond 1e-6 with --compat fuzzylite6: {failed:?}");
+}
+
+/// A jFuzzyLogic table: tab-separated, optional header.
+fn jfuzzylogic_table(path: &Path) -> (Option<Vec<String>>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut header = None;
+    let mut rows = Vec::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        match cells.iter().map(|c| c.parse::<f64>()).collect::<Result<Vec<f64>, _>>() {
+            Ok(v) => rows.push(v),
+            Err(_) => header = Some(cells.iter().map(|c| c.to_string()).collect()),
+        }
+    }
+    (header, rows)
+}
+
+/// What fzb says about each jFuzzyLogic file it does not import (it must still parse).
+const NOT_IMPORTED: &[(&str, &str)] = &[
+    ("testDeMorgan_1.fcl", "span a single point"),
+    ("testDeMorgan_2.fcl", "span a single point"),
+    ("junit_functions.fcl", "FUNCTION terms"),
+];
+
+#[test]
+fn jfuzzylogic_files_parse_and_tipper_matches() {
+    let Some(r) = reference() else { return };
+    let base = r.join("fcl/jFuzzyLogic");
+    let all = files(&base, "fcl");
+    assert_eq!(all.len(), 21, "9 examples and 12 test engines");
+    let mut rows = Vec::new();
+    for path in &all {
+        let name = path.to_string_lossy().into_owned();
+        let bytes = std::fs::read(path).unwrap();
+        let imported = interop::import(&name, &bytes, Format::Fcl, &ImportOptions::default());
+        let syntax: Vec<_> = imported.diagnostics.iter().filter(|d| d.code.as_str() == "I0001").collect();
+        assert!(
+            syntax.is_empty(),
+            "{name} does not parse:\n{}",
+            fzb::render::short(&imported.diagnostics, &imported.sources)
+        );
+        let file = path.file_name().unwrap().to_string_lossy().into_owned();
+        match NOT_IMPORTED.iter().find(|(f, _)| *f == file) {
+            Some((_, why)) => {
+                let text = fzb::render::short(&imported.diagnostics, &imported.sources);
+                assert!(imported.engine.is_none() && text.contains(why), "{file}: expected `{why}`:\n{text}");
+            }
+            None => {
+                let errors = imported.diagnostics.iter().filter(|d| d.severity == Severity::Error).count();
+                assert!(
+                    imported.engine.is_some() && errors == 0,
+                    "{file} imports:\n{}",
+                    fzb::render::short(&imported.diagnostics, &imported.sources)
+                );
+            }
+        }
+        let Some(engine) = &imported.engine else { continue };
+        let txt = path.with_extension("txt");
+        if !txt.exists() {
+            continue;
+        }
+        let plan = interop::to_plan(engine, &imported.sources, "engine");
+        let example = path.strip_prefix(&base).unwrap().with_extension("").to_string_lossy().into_owned();
+        rows.push(check_jfuzzylogic_table(&example, plan, &txt));
+    }
+    print_table("jFuzzyLogic tests (FCL) vs their tables", &rows);
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
+    assert!(failed.is_empty(), "beyond tolerance: {failed:?}");
+    assert!(rows.iter().any(|r| r.example == "tests/tipper"), "tipper was checked");
+}
+
+/// `tipper.txt` (service food tip, full precision) within 1e-3; the `junit_*` tables (× 100,
+/// rounded) exactly: memberships of `poor good excellent` at `inVar`, or `junit_tipper`'s tip.
+fn check_jfuzzylogic_table(example: &str, plan: Plan, txt: &Path) -> Row {
+    let (header, rows) = jfuzzylogic_table(txt);
+    let mut engine = Engine::new(plan.clone());
+    let mut worst: Vec<(String, f64)> = Vec::new();
+    let mut note = |name: &str, e: f64| match worst.iter_mut().find(|w| w.0 == name) {
+        Some(w) => w.1 = w.1.max(e),
+        None => worst.push((name.to_string(), e)),
+    };
+    if header.is_none() {
+        // tipper.txt
+        for row in &rows {
+            engine.eval(&row[..2]).unwrap();
+            note("tip", (engine.outputs()[0] - row[2]).abs());
+        }
+        return Row { example: example.into(), compat: "jfuzzylogic", errors: worst, tolerance: Some(1e-3) };
+    }
+    let header = header.unwrap();
+    if example.ends_with("junit_tipper") {
+        for row in &rows {
+            engine.eval(&[row[0] / 100.0, row[1] / 100.0]).unwrap();
+            note("round(100 tip)", ((100.0 * engine.outputs()[0]).round() - row[2]).abs());
+        }
+    } else {
+        let input = plan.inputs[0];
+        for row in &rows {
+            let x = row[0] / 100.0;
+            for (k, name) in header.iter().enumerate().skip(1) {
+                let Some(t) = plan.terms_of(input).iter().find(|t| &t.name == name) else { continue };
+                note(&format!("round(100 {name})"), ((100.0 * t.membership(x)).round() - row[k]).abs());
+            }
+        }
+    }
+    Row { example: example.into(), compat: "jfuzzylogic", errors: worst, tolerance: Some(0.0) }
+}
+
+#[test]
+fn fuzzylite_fcl_exports_parse_and_evaluate() {
+    // fuzzylite 6's FCL dialect (lower-case rules, no `;`, ACCU in DEFUZZIFY). FCL cannot carry
+    // the resolution, and fzb reads FCL with jFuzzyLogic's sampling, so these are informational.
+    let Some(r) = reference() else { return };
+    let base = r.join("fuzzylite/examples");
+    let options = ImportOptions { compat: Compat::Fuzzylite6, skip_takagi_sugeno: false };
+    let mut rows = Vec::new();
+    for path in files(&base, "fcl") {
+        let example = path.strip_prefix(&base).unwrap().with_extension("").to_string_lossy().into_owned();
+        let plan = plan_of(&path, &options).unwrap_or_else(|e| panic!("{example}.fcl imports:\n{e}"));
+        let table = read_table(&path.with_extension("fld"));
+        rows.push(Row { example, compat: "jfuzzylogic", errors: max_errors(plan, &table), tolerance: None });
+    }
+    print_table("fuzzylite 6's FCL exports vs the C++ .fld (informational)", &rows);
+    assert_eq!(rows.len(), 11);
+    let _ = SourceMap::new();
+}
