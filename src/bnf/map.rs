@@ -1,10 +1,13 @@
-//! The genotype → phenotype mapper of grammatical evolution (seed §5.2, fig. 5.4).
+//! The genotype → phenotype mapper of grammatical evolution (seed §5.2, fig. 5.4), and intron
+//! pruning.
 //!
-//! Leftmost non-terminal first; the choice is `codon mod (number of alternatives)`; when the
-//! codons run out reading wraps to the first, at most `max_wraps` times; a derivation still
-//! unfinished when the codon budget or the expansion cap is spent is invalid. By default a
-//! single-alternative rule consumes a codon, as PonyGE2 does (its mapping vectors are the
-//! reference, ../shared/reference/ge); `unit_rules_consume = false` gives GRAPE/libGE behaviour.
+//! Leftmost non-terminal first; the choice is `codon mod (number of alternatives)` (weighted
+//! alternatives counted `weight` times); when the codons run out reading wraps to the first, at
+//! most `max_wraps` times, so at most `len · (max_wraps + 1)` codons are read; a derivation still
+//! unfinished when that budget or the expansion cap is spent is invalid. By default a
+//! single-alternative rule consumes a codon, as PonyGE2's canonical mapper does (its 392 mapping
+//! vectors, `../shared/reference/ge`, are the reference: `tests/ge_conformance.rs`);
+//! `unit_rules_consume = false` gives GRAPE/libGE behaviour.
 
 use super::{CSymbol, Compiled};
 
@@ -38,11 +41,11 @@ impl Mapped {
     }
 }
 
-/// Maps `genome` (codons 0–255) through `grammar`.
+/// Maps `genome` (codons 0–255) through `grammar`. An empty genome is invalid.
 pub fn map(grammar: &Compiled, genome: &[u8], options: MapOptions) -> Mapped {
     let n = genome.len();
     let invalid = Mapped { phenotype: None, used_codons: 0 };
-    if n == 0 {
+    if n == 0 || grammar.rules.is_empty() {
         return invalid;
     }
     let budget = n.saturating_mul(options.max_wraps.saturating_add(1));
@@ -55,25 +58,110 @@ pub fn map(grammar: &Compiled, genome: &[u8], options: MapOptions) -> Mapped {
         match s {
             CSymbol::T(t) => out.push_str(t),
             CSymbol::NT(r) => {
-                let choices = &grammar.rules[*r];
-                if expansions >= options.max_expansions {
+                let Some(rule) = grammar.rules.get(*r) else { return invalid };
+                if expansions >= options.max_expansions || rule.choices.is_empty() {
                     return invalid;
                 }
                 expansions += 1;
-                let k = choices.len();
-                let choice = if k == 1 && !options.unit_rules_consume {
+                let choice = if rule.total == 1 && !options.unit_rules_consume {
+                    if rule.unit_cycle {
+                        return invalid;
+                    }
                     0
                 } else {
                     if i >= budget {
                         return invalid;
                     }
-                    let c = genome[i % n] as usize % k;
+                    let c = rule.select(genome[i % n]);
                     i += 1;
                     c
                 };
-                stack.extend(choices[choice].iter().rev());
+                let Some(symbols) = rule.choices.get(choice) else { return invalid };
+                stack.extend(symbols.iter().rev());
             }
         }
     }
     Mapped { phenotype: Some(out), used_codons: i }
+}
+
+/// The genome without its tail of unread codons (introns): the first `used_codons` codons, which
+/// map to the same phenotype with the same options. A genome that wrapped is read whole and is
+/// returned whole, as is an invalid one. At least one codon is kept (an empty genome is invalid).
+pub fn prune(genome: &[u8], mapped: &Mapped) -> Vec<u8> {
+    if !mapped.valid() || mapped.used_codons >= genome.len() {
+        return genome.to_vec();
+    }
+    genome[..mapped.used_codons.max(1)].to_vec()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bnf::{Choice, Grammar, RuleDef, Symbol};
+
+    /// `letter.bnf`'s shape, small: `<s> ::= <l> | <l><s>`, `<l> ::= a | b | c`.
+    fn letters() -> Compiled {
+        let t = |s: &str| Symbol::T(s.into());
+        let nt = |s: &str| Symbol::NT(s.into());
+        let ch = |symbols: Vec<Symbol>| Choice { symbols, weight: 1 };
+        Grammar {
+            rules: vec![
+                RuleDef {
+                    lhs: "<s>".into(),
+                    choices: vec![ch(vec![nt("<l>")]), ch(vec![nt("<l>"), nt("<s>")])],
+                },
+                RuleDef {
+                    lhs: "<l>".into(),
+                    choices: vec![ch(vec![t("a")]), ch(vec![t("b")]), ch(vec![t("c")])],
+                },
+            ],
+        }
+        .compile()
+        .unwrap()
+    }
+
+    #[test]
+    fn maps_leftmost_with_wrapping() {
+        let g = letters();
+        let m = map(&g, &[1, 2, 0, 1, 7, 9], MapOptions::default());
+        assert_eq!((m.phenotype.as_deref(), m.used_codons), (Some("cb"), 4));
+        // Needs a fourth codon: invalid without wrapping; with one wrap `g[0]` is read again.
+        assert!(!map(&g, &[1, 2, 1], MapOptions::default()).valid());
+        let w = map(&g, &[1, 2, 1], MapOptions { max_wraps: 1, ..MapOptions::default() });
+        assert_eq!((w.phenotype.as_deref(), w.used_codons), (Some("cbb"), 6));
+        assert!(!map(&g, &[], MapOptions::default()).valid());
+    }
+
+    #[test]
+    fn prune_keeps_the_used_prefix() {
+        let g = letters();
+        let genome = [1, 2, 0, 1, 7, 9, 200, 13];
+        let m = map(&g, &genome, MapOptions::default());
+        let p = prune(&genome, &m);
+        assert_eq!(p, [1, 2, 0, 1]);
+        assert_eq!(map(&g, &p, MapOptions::default()), m);
+        // Wrapped and invalid genomes are returned whole.
+        let wrapped = [1, 2, 1];
+        let o = MapOptions { max_wraps: 1, ..MapOptions::default() };
+        assert_eq!(prune(&wrapped, &map(&g, &wrapped, o)), wrapped);
+        assert_eq!(prune(&wrapped, &map(&g, &wrapped, MapOptions::default())), wrapped);
+    }
+
+    #[test]
+    fn unit_cycles_are_invalid_not_endless() {
+        let g = Grammar {
+            rules: vec![RuleDef {
+                lhs: "<a>".into(),
+                choices: vec![Choice {
+                    symbols: vec![Symbol::T("x".into()), Symbol::NT("<a>".into())],
+                    weight: 1,
+                }],
+            }],
+        }
+        .compile()
+        .unwrap();
+        let lazy = MapOptions { unit_rules_consume: false, ..MapOptions::default() };
+        assert!(!map(&g, &[0], lazy).valid());
+        assert!(!map(&g, &[0, 0, 0], MapOptions::default()).valid());
+    }
 }

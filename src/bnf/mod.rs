@@ -2,14 +2,14 @@
 //! phenotypes, and (in `parse` and `print`) reading and writing grammar files.
 //!
 //! One machinery serves both directions of seed §5.2: grammar files written by users (the
-//! PonyGE2 dialect, plus per-alternative weights) and grammars derived from `.fzb` composites
-//! (`crate::ge::derive`).
+//! PonyGE2 dialect, plus per-alternative weights) and grammars derived from
+//! `.fzb` composites (`crate::ge::derive`).
 
 pub mod map;
 pub mod parse;
 pub mod print;
 
-pub use map::{MapOptions, Mapped, map};
+pub use map::{MapOptions, Mapped, map, prune};
 
 /// A symbol of an alternative.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -24,7 +24,8 @@ pub enum Symbol {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Choice {
     pub symbols: Vec<Symbol>,
-    /// Relative weight in the mapper's choice (a weight of 2 acts as the choice written twice).
+    /// Relative weight in the mapper's choice: a weight of 2 acts exactly as the choice written
+    /// twice in a row (0 is read as 1).
     pub weight: u32,
 }
 
@@ -50,33 +51,112 @@ impl Grammar {
         self.rules.iter().find(|r| r.lhs == lhs)
     }
 
-    /// Resolves non-terminal names to rule indices once, for fast mapping; `None` names an
-    /// undefined non-terminal.
+    /// Resolves non-terminal names to rule indices once, for fast mapping. Fails on an undefined
+    /// non-terminal, a rule without alternatives, or a grammar without rules.
     pub fn compile(&self) -> Result<Compiled, String> {
-        let index = |name: &str| self.rules.iter().position(|r| r.lhs == name);
+        if self.rules.is_empty() {
+            return Err("the grammar has no rules".into());
+        }
+        let mut index = std::collections::HashMap::with_capacity(self.rules.len());
+        for (i, r) in self.rules.iter().enumerate() {
+            index.entry(r.lhs.as_str()).or_insert(i);
+        }
         let mut rules = Vec::with_capacity(self.rules.len());
         for r in &self.rules {
-            let mut choices = Vec::new();
+            if r.choices.is_empty() {
+                return Err(format!("{} has no alternatives", r.lhs));
+            }
+            let mut choices = Vec::with_capacity(r.choices.len());
+            let mut cumulative = Vec::with_capacity(r.choices.len());
+            let mut total = 0u64;
             for c in &r.choices {
-                let mut symbols = Vec::new();
+                let mut symbols = Vec::with_capacity(c.symbols.len());
                 for s in &c.symbols {
                     symbols.push(match s {
                         Symbol::T(t) => CSymbol::T(t.clone()),
                         Symbol::NT(n) => CSymbol::NT(
-                            index(n).ok_or_else(|| format!("{n} is used in {} but not defined", r.lhs))?,
+                            *index
+                                .get(n.as_str())
+                                .ok_or_else(|| format!("{n} is used in {} but not defined", r.lhs))?,
                         ),
                     });
                 }
-                for _ in 0..c.weight.max(1) {
-                    choices.push(symbols.clone());
+                choices.push(symbols);
+                total += u64::from(c.weight.max(1));
+                cumulative.push(total);
+            }
+            let weighted = total != choices.len() as u64;
+            rules.push(CRule {
+                choices,
+                cumulative: if weighted { cumulative } else { Vec::new() },
+                total,
+                unit_cycle: false,
+            });
+        }
+        mark_unit_cycles(&mut rules);
+        Ok(Compiled { rules })
+    }
+}
+
+/// Marks the rules whose expansion, when a single-alternative rule reads no codon, never ends:
+/// those on a cycle of single-alternative rules. (With the default option every expansion reads
+/// a codon, so the codon budget ends any derivation.)
+fn mark_unit_cycles(rules: &mut [CRule]) {
+    let n = rules.len();
+    // Single-alternative rules and the rules their alternative uses.
+    let edges: Vec<Vec<usize>> = rules
+        .iter()
+        .map(|r| {
+            if r.total != 1 {
+                return Vec::new();
+            }
+            r.choices[0].iter().filter_map(|s| if let CSymbol::NT(j) = s { Some(*j) } else { None }).collect()
+        })
+        .collect();
+    // Iterative DFS: 0 = new, 1 = on the stack, 2 = done. A rule reaching a cycle is marked too.
+    let mut state = vec![0u8; n];
+    let mut bad = vec![false; n];
+    for root in 0..n {
+        if state[root] != 0 || rules[root].total != 1 {
+            continue;
+        }
+        let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
+        state[root] = 1;
+        while let Some(&mut (v, ref mut k)) = stack.last_mut() {
+            if let Some(&w) = edges[v].get(*k) {
+                *k += 1;
+                if rules[w].total != 1 {
+                    continue;
+                }
+                match state[w] {
+                    0 => {
+                        state[w] = 1;
+                        stack.push((w, 0));
+                    }
+                    1 => {
+                        for &(u, _) in stack.iter() {
+                            bad[u] = true;
+                        }
+                    }
+                    _ => {
+                        if bad[w] {
+                            bad[v] = true;
+                        }
+                    }
+                }
+            } else {
+                state[v] = 2;
+                stack.pop();
+                if bad[v] {
+                    if let Some(&(u, _)) = stack.last() {
+                        bad[u] = true;
+                    }
                 }
             }
-            rules.push(choices);
         }
-        if rules.is_empty() {
-            return Err("the grammar has no rules".into());
-        }
-        Ok(Compiled { rules })
+    }
+    for (r, b) in rules.iter_mut().zip(bad) {
+        r.unit_cycle = b;
     }
 }
 
@@ -87,8 +167,88 @@ pub enum CSymbol {
     NT(usize),
 }
 
-/// A grammar ready for mapping: rules by index (0 = start), each alternative repeated by its weight.
+/// A rule ready for mapping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CRule {
+    /// The alternatives, in order.
+    pub choices: Vec<Vec<CSymbol>>,
+    /// Running totals of the weights (`cumulative[k]` = weights of choices `0..=k`), or empty
+    /// when every weight is 1.
+    pub cumulative: Vec<u64>,
+    /// The sum of the weights: the `k` of `codon mod k`.
+    pub total: u64,
+    /// Expanding this rule never ends when single-alternative rules read no codon.
+    pub unit_cycle: bool,
+}
+
+impl CRule {
+    /// The alternative a codon selects: `codon mod total`, the weighted choices laid out in order
+    /// (as if each were written `weight` times).
+    #[inline]
+    pub fn select(&self, codon: u8) -> usize {
+        let slot = u64::from(codon) % self.total.max(1);
+        if self.cumulative.is_empty() {
+            slot as usize
+        } else {
+            self.cumulative.partition_point(|&c| c <= slot)
+        }
+    }
+}
+
+/// A grammar ready for mapping: rules by index (0 = start).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Compiled {
-    pub rules: Vec<Vec<Vec<CSymbol>>>,
+    pub rules: Vec<CRule>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(s: &str) -> Symbol {
+        Symbol::T(s.into())
+    }
+    fn nt(s: &str) -> Symbol {
+        Symbol::NT(s.into())
+    }
+    fn rule(lhs: &str, choices: Vec<(Vec<Symbol>, u32)>) -> RuleDef {
+        RuleDef {
+            lhs: lhs.into(),
+            choices: choices.into_iter().map(|(symbols, weight)| Choice { symbols, weight }).collect(),
+        }
+    }
+
+    #[test]
+    fn weights_select_as_duplicates() {
+        let g = Grammar {
+            rules: vec![rule("<a>", vec![(vec![t("x")], 2), (vec![t("y")], 1), (vec![t("z")], 3)])],
+        };
+        let c = g.compile().unwrap();
+        let picks: Vec<usize> = (0..12u8).map(|k| c.rules[0].select(k)).collect();
+        assert_eq!(picks, [0, 0, 1, 2, 2, 2, 0, 0, 1, 2, 2, 2]);
+        assert_eq!(c.rules[0].total, 6);
+    }
+
+    #[test]
+    fn compile_rejects_what_cannot_map() {
+        assert!(Grammar::default().compile().is_err());
+        assert!(Grammar { rules: vec![rule("<a>", vec![])] }.compile().is_err());
+        assert!(Grammar { rules: vec![rule("<a>", vec![(vec![nt("<b>")], 1)])] }.compile().is_err());
+    }
+
+    #[test]
+    fn unit_cycles_are_found() {
+        let g = Grammar {
+            rules: vec![
+                rule("<s>", vec![(vec![nt("<a>")], 1), (vec![t("x")], 1)]),
+                rule("<a>", vec![(vec![t("("), nt("<b>")], 1)]),
+                rule("<b>", vec![(vec![nt("<a>")], 1)]),
+                rule("<c>", vec![(vec![nt("<a>")], 1)]),
+                rule("<d>", vec![(vec![nt("<s>")], 1)]),
+            ],
+        };
+        let c = g.compile().unwrap();
+        let marks: Vec<bool> = c.rules.iter().map(|r| r.unit_cycle).collect();
+        assert_eq!(marks, [false, true, true, true, false]);
+    }
 }
