@@ -2,14 +2,19 @@
 //! phenotypes, and (in `parse` and `print`) reading and writing grammar files.
 //!
 //! One machinery serves both directions of seed §5.2: grammar files written by users (the
-//! PonyGE2 dialect, plus per-alternative weights) and grammars derived from
-//! `.fzb` composites (`crate::ge::derive`).
+//! PonyGE2 dialect, plus per-alternative weights; `docs/bnf.md`) and grammars derived from
+//! `.fzb` composites (`crate::ge::derive`). `codes` is the catalogue of the `G…` diagnostics,
+//! `escape` the decoding of escapes in terminal text.
 
+pub mod codes;
+pub mod escape;
 pub mod map;
 pub mod parse;
 pub mod print;
 
+pub use codes::BnfCode;
 pub use map::{MapOptions, Mapped, map, prune};
+pub use parse::{ParseError, ParseOptions, Parsed, parse, parse_with};
 
 /// A symbol of an alternative.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -49,6 +54,38 @@ impl Grammar {
 
     pub fn rule(&self, lhs: &str) -> Option<&RuleDef> {
         self.rules.iter().find(|r| r.lhs == lhs)
+    }
+
+    /// The same grammar in the form a parse gives: adjacent terminals joined into one (a
+    /// terminal ends only at a non-terminal), an alternative without symbols written as the
+    /// empty terminal `""`, weight 0 read as 1. It maps every genome to the same phenotype;
+    /// `parse(&print(g))` is `g.normalized()`.
+    pub fn normalized(&self) -> Grammar {
+        let rules = self
+            .rules
+            .iter()
+            .map(|r| RuleDef {
+                lhs: r.lhs.clone(),
+                choices: r
+                    .choices
+                    .iter()
+                    .map(|c| {
+                        let mut symbols: Vec<Symbol> = Vec::with_capacity(c.symbols.len());
+                        for s in &c.symbols {
+                            match (s, symbols.last_mut()) {
+                                (Symbol::T(t), Some(Symbol::T(prev))) => prev.push_str(t),
+                                _ => symbols.push(s.clone()),
+                            }
+                        }
+                        if symbols.is_empty() {
+                            symbols.push(Symbol::T(String::new()));
+                        }
+                        Choice { symbols, weight: c.weight.max(1) }
+                    })
+                    .collect(),
+            })
+            .collect();
+        Grammar { rules }
     }
 
     /// Resolves non-terminal names to rule indices once, for fast mapping. Fails on an undefined
@@ -250,5 +287,16 @@ mod tests {
         let c = g.compile().unwrap();
         let marks: Vec<bool> = c.rules.iter().map(|r| r.unit_cycle).collect();
         assert_eq!(marks, [false, true, true, true, false]);
+    }
+
+    #[test]
+    fn normalized_joins_terminals() {
+        let g = Grammar {
+            rules: vec![rule("<a>", vec![(vec![t("a"), t(""), t("b"), nt("<a>"), t("")], 0), (vec![], 1)])],
+        };
+        let n = g.normalized();
+        assert_eq!(n.rules[0].choices[0].symbols, [t("ab"), nt("<a>"), t("")]);
+        assert_eq!(n.rules[0].choices[0].weight, 1);
+        assert_eq!(n.rules[0].choices[1].symbols, [t("")]);
     }
 }
