@@ -1,6 +1,18 @@
 //! `fzb ge map`: map a genome through a BNF grammar file.
+//!
+//! The grammar is read in PonyGE2's dialect (`docs/bnf.md`); its diagnostics go to standard
+//! error in the `--diagnostics` format, warnings included, and an error exits 1. The result goes
+//! to standard output: the phenotype or `INVALID` (text), or one JSON object
+//! `{"valid": bool, "phenotype": string|null, "used_codons": int|null}`. An invalid genome is a
+//! result, not a failure: it exits 0.
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
+
+use fzb::bnf::{self, MapOptions, ParseOptions};
+use fzb::{Severity, SourceMap};
+
+use super::{Color, DiagnosticFlags, Format, fail};
 
 #[derive(clap::Subcommand)]
 pub enum GeCommand {
@@ -11,6 +23,7 @@ pub enum GeCommand {
         /// Codons 0–255, comma-separated.
         #[arg(long)]
         genome: String,
+        /// How many times reading may wrap to the first codon (0: the genome is read once).
         #[arg(long, default_value_t = 0)]
         max_wraps: usize,
         /// Values for `GE_RANGE:NAME` alternatives, `NAME=VALUE`.
@@ -18,11 +31,116 @@ pub enum GeCommand {
         ge_range: Vec<String>,
         #[arg(long, value_parser = ["text", "json"], default_value = "text")]
         format: String,
+        /// Make what PonyGE2 accepts silently (unclosed quotes, empty alternatives, …) an error.
+        #[arg(long)]
+        strict: bool,
+        /// Whether a rule with one alternative reads a codon (PonyGE2: consume; GRAPE, libGE:
+        /// skip).
+        #[arg(long, value_parser = ["consume", "skip"], default_value = "consume")]
+        unit_rules: String,
+        /// At most this many non-terminal expansions (default: no limit).
+        #[arg(long)]
+        max_expansions: Option<usize>,
+        #[command(flatten)]
+        diagnostics: DiagnosticFlags,
     },
 }
 
 pub fn run(cmd: &GeCommand) -> ExitCode {
     match cmd {
-        GeCommand::Map { .. } => super::fail("`fzb ge map` is not implemented yet"),
+        GeCommand::Map {
+            grammar,
+            genome,
+            max_wraps,
+            ge_range,
+            format,
+            strict,
+            unit_rules,
+            max_expansions,
+            diagnostics,
+        } => {
+            let options = MapOptions {
+                max_wraps: *max_wraps,
+                max_expansions: max_expansions.unwrap_or(usize::MAX),
+                unit_rules_consume: unit_rules == "consume",
+            };
+            map(grammar, genome, ge_range, *strict, options, format == "json", diagnostics)
+        }
     }
+}
+
+/// Codons from `12,250,7` (spaces allowed).
+fn codons(text: &str) -> Result<Vec<u8>, String> {
+    let genome = text
+        .split(',')
+        .map(|c| {
+            let c = c.trim();
+            c.parse::<u8>().map_err(|_| format!("codon `{c}` is not a whole number from 0 to 255"))
+        })
+        .collect::<Result<Vec<u8>, String>>()?;
+    if genome.is_empty() {
+        return Err("the genome needs at least one codon".into());
+    }
+    Ok(genome)
+}
+
+fn map(
+    path: &str,
+    genome: &str,
+    ge_range: &[String],
+    strict: bool,
+    options: MapOptions,
+    json: bool,
+    flags: &DiagnosticFlags,
+) -> ExitCode {
+    let genome = match codons(genome) {
+        Ok(g) => g,
+        Err(e) => return fail(e),
+    };
+    let parse_options = match (ParseOptions { strict, ..ParseOptions::default() })
+        .with_ranges(ge_range.iter().map(String::as_str))
+    {
+        Ok(o) => o,
+        Err(e) => return fail(e),
+    };
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) => return fail(format!("cannot read `{path}`: {e}")),
+    };
+    let mut sources = SourceMap::new();
+    let file = sources.add(path, String::from_utf8_lossy(&bytes).into_owned());
+    let parsed = bnf::parse::parse_bytes(file, &bytes, &parse_options);
+    if !parsed.diagnostics.is_empty() {
+        let color = match flags.color {
+            Color::Always => true,
+            Color::Never => false,
+            Color::Auto => std::io::stderr().is_terminal(),
+        };
+        // Always standard error: standard output holds the result.
+        match flags.diagnostic_format {
+            Format::Json => eprint!("{}", fzb::render::json(&parsed.diagnostics, &sources)),
+            Format::Short => eprint!("{}", fzb::render::short(&parsed.diagnostics, &sources)),
+            Format::Human => eprint!("{}", fzb::render::human(&parsed.diagnostics, &sources, color)),
+        }
+    }
+    let Some(grammar) = parsed.grammar else {
+        let errors = parsed.diagnostics.iter().filter(|d| d.severity == Severity::Error).count();
+        return fail(format!("`{path}` has {errors} error{}", if errors == 1 { "" } else { "s" }));
+    };
+    let compiled = match grammar.compile() {
+        Ok(c) => c,
+        Err(e) => return fail(format!("`{path}`: {e}")),
+    };
+    let mapped = bnf::map(&compiled, &genome, options);
+    if json {
+        let phenotype = match &mapped.phenotype {
+            Some(p) => serde_json::Value::String(p.clone()).to_string(),
+            None => "null".into(),
+        };
+        let used = if mapped.valid() { mapped.used_codons.to_string() } else { "null".into() };
+        println!("{{\"valid\": {}, \"phenotype\": {phenotype}, \"used_codons\": {used}}}", mapped.valid());
+    } else {
+        println!("{}", mapped.phenotype.as_deref().unwrap_or("INVALID"));
+    }
+    ExitCode::SUCCESS
 }
