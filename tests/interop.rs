@@ -625,6 +625,49 @@ fn round_trips_preserve_evaluation_on_the_reference_engines() {
 }
 
 #[test]
+fn imported_plans_list_their_semantics() {
+    let text = CHAINED.replace("activation: Highest 1", "activation: General");
+    insta::assert_snapshot!("interop_listing_chained", fzb::plan::listing(&plan("chained.fll", &text)));
+}
+
+#[test]
+fn closed_form_centroids_equal_sampling() {
+    let Some(r) = reference() else { return };
+    let mut engines: Vec<PathBuf> = Vec::new();
+    let mut stack = vec![r.join("fuzzylite")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "fll") {
+                engines.push(p);
+            }
+        }
+    }
+    assert!(engines.len() >= 42);
+    for p in engines {
+        let text = std::fs::read(&p).unwrap();
+        for compat in [Compat::Fuzzylite8, Compat::Fuzzylite6] {
+            let i = import(&p.to_string_lossy(), &text, ImportOptions { compat, skip_takagi_sugeno: true });
+            let plan = interop::to_plan(i.engine.as_ref().unwrap(), &i.sources, "e");
+            let rows = grid(&plan, if plan.inputs.len() == 1 { 301 } else { 17 });
+            let fast = evaluate(plan.clone(), &rows);
+            let mut sampled = Engine::new(plan);
+            sampled.set_force_sampled(true);
+            let slow: Vec<Vec<f64>> = rows
+                .iter()
+                .map(|x| {
+                    sampled.eval(x).unwrap();
+                    sampled.outputs().to_vec()
+                })
+                .collect();
+            assert_close(&format!("{} ({compat:?})", p.display()), &slow, &fast, 1e-9, None);
+        }
+    }
+}
+
+#[test]
 fn chained_engines_stay_exact_in_fll_and_fcl() {
     let i = import("chained.fll", CHAINED.as_bytes(), ImportOptions::default());
     let e = i.engine.unwrap();

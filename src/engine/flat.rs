@@ -15,6 +15,7 @@
 //! `S(y, I(d, 0)) = y` holds for the output's s-norm and the implication (see `skips_zeros`).
 //! All buffers are allocated in [`FlatState::new`].
 
+use super::sets::{self, MAX_MIXED};
 use super::{Engine, EvalError, Fast, eval_program, fast_form};
 use crate::membership::Shape;
 use crate::operators::{SNorm, TNorm};
@@ -22,6 +23,10 @@ use crate::plan::{Activation, Comparator, Compat, Flat, FlatDefuzzifier, Grid, P
 
 /// fuzzylite 6's tolerance for comparing degrees (`fuzzylite::macheps`).
 const MACHEPS: f64 = 1e-6;
+
+/// Samples per linear piece above which the closed-form centroid is faster (measured: the
+/// crossover for `tipper` is near resolution 400 with 6 pieces).
+const SAMPLES_PER_PIECE: usize = 60;
 
 /// One activated term of an output.
 #[derive(Clone, Copy, Debug)]
@@ -53,6 +58,8 @@ pub(super) struct FlatState {
     grouping: Vec<SNorm>,
     /// Per output: zero samples may be skipped (see the module docs).
     skips_zeros: Vec<bool>,
+    /// Per output: the closed-form centroid is cheaper than sampling (many samples per piece).
+    closed: Vec<bool>,
     /// Per ruleset: its rules in engine form.
     rules: Vec<Vec<FlatRule>>,
     /// Degrees of the current block's rules, and an order over them.
@@ -108,7 +115,18 @@ impl FlatState {
         let max_rules = plan.rulesets.iter().map(|r| r.rules.len()).max().unwrap_or(0);
         let max_n =
             plan.variables.iter().filter_map(|v| v.output.as_ref()).map(|o| o.grid.n).max().unwrap_or(0);
+        // Sampling vectorizes; the closed form costs a few divisions per linear piece.
+        let closed = plan
+            .outputs
+            .iter()
+            .map(|v| {
+                let grid = plan.var(*v).output.as_ref().expect("outputs have a spec").grid;
+                sets::LinearTable::new(plan.terms_of(*v), grid)
+                    .is_some_and(|t| grid.n as usize >= SAMPLES_PER_PIECE * t.intervals())
+            })
+            .collect();
         FlatState {
+            closed,
             seen: vec![false; plan.terms.len()],
             support,
             acts: capacity.iter().map(|c| Vec::with_capacity(*c)).collect(),
@@ -431,6 +449,11 @@ impl Engine {
             return if s0 > 0.0 { s1 / s0 } else { f64::NAN };
         }
         let grid = var.output.as_ref().expect("outputs have a spec").grid;
+        if fo.defuzzifier == FlatDefuzzifier::Centroid {
+            if let Some((s0, s1)) = self.closed_moments(st, k) {
+                return s1 / s0;
+            }
+        }
         let n = grid.n as usize;
         let mut buf = std::mem::take(&mut st.buf);
         let aggregation = fo.aggregation.unwrap_or(SNorm::UnboundedSum);
@@ -464,6 +487,42 @@ impl Engine {
         };
         st.buf = buf;
         value
+    }
+}
+
+impl Engine {
+    /// The centroid's sums in closed form (`sets::envelope_mixed`), where that is exact: `max`
+    /// aggregation, `min` or `product` implications, degrees in `[0, 1]`, piecewise-linear terms,
+    /// and a universe not so far from 0 that prefix sums would lose digits.
+    fn closed_moments(&self, st: &FlatState, k: usize) -> Option<(f64, f64)> {
+        let acts = &st.acts[k];
+        if self.force_sampled
+            || !st.closed[k]
+            || st.flat.outputs[k].aggregation != Some(SNorm::Max)
+            || acts.len() > MAX_MIXED
+        {
+            return None;
+        }
+        let v = self.plan.outputs[k];
+        let var = self.plan.var(v);
+        if var.min.abs().max(var.max.abs()) > 4.0 * (var.max - var.min) {
+            return None;
+        }
+        let table = self.tables[v as usize].as_ref()?;
+        let mut mixed = [sets::Activation { term: 0, degree: 0.0, clip: true }; MAX_MIXED];
+        for (m, a) in mixed.iter_mut().zip(acts) {
+            let clip = match a.implication {
+                TNorm::Min => true,
+                TNorm::Product => false,
+                _ => return None,
+            };
+            if !(0.0..=1.0).contains(&a.degree) {
+                return None;
+            }
+            *m = sets::Activation { term: a.term - var.first_term, degree: a.degree, clip };
+        }
+        let grid = var.output.as_ref().expect("outputs have a spec").grid;
+        Some(sets::envelope_mixed(table, &mixed[..acts.len()], grid))
     }
 }
 

@@ -212,7 +212,7 @@ pub struct Engine {
     force_sampled: bool,
     trace: Option<Trace>,
     /// Flat plans (imported FLL/FCL engines): their own state and evaluation (`flat.rs`).
-    flat: Option<flat::FlatState>,
+    flat: Option<Box<flat::FlatState>>,
 }
 
 fn needs_samples(d: Defuzzifier) -> bool {
@@ -299,7 +299,7 @@ impl Engine {
             policies: (0..n_b).map(|_| None).collect(),
             force_sampled: false,
             trace: None,
-            flat: plan.flat.as_ref().map(|f| flat::FlatState::new(&plan, f)),
+            flat: plan.flat.as_ref().map(|f| Box::new(flat::FlatState::new(&plan, f))),
             plan,
         }
     }

@@ -109,6 +109,11 @@ impl LinearTable {
         Some(LinearTable { xs, bounds, values, nonzero, p1, p2 })
     }
 
+    /// Number of linear pieces (intervals between merged breakpoints).
+    pub fn intervals(&self) -> usize {
+        self.xs.len() - 1
+    }
+
     /// Adds `Σ (a + b u_i)` and `Σ u_i (a + b u_i)` over grid indices `k0..k1`.
     fn add_line(&self, acc: &mut Moments, k0: usize, k1: usize, a: f64, b: f64) {
         if k1 > k0 {
@@ -151,8 +156,14 @@ pub fn closed_form(
 
 /// Index of the first grid point at or after `x`.
 fn boundary(grid: Grid, x: f64) -> usize {
-    let k = ((x - grid.start) / grid.step).ceil();
-    if k <= 0.0 { 0 } else { (k as usize).min(grid.n as usize) }
+    let k = (x - grid.start) / grid.step;
+    if k.is_nan() || k <= 0.0 {
+        return 0;
+    }
+    // `k.ceil()` without a libm call (the default target has no rounding instruction).
+    let t = (k.min(u32::MAX as f64) as u64) as usize;
+    let c = if (t as f64) < k { t + 1 } else { t };
+    c.min(grid.n as usize)
 }
 
 /// The value of a piecewise-linear form at `x`, with a cursor that only moves forward.
@@ -234,4 +245,146 @@ fn envelope(table: &LinearTable, degrees: &[f64], grid: Grid) -> Moments {
         }
     }
     acc
+}
+
+/// One activation of a flat engine's output for [`envelope_mixed`]: local term, degree, and
+/// whether the implication clips (`min`) rather than scales (`product`).
+#[derive(Clone, Copy, Debug)]
+pub struct Activation {
+    pub term: u32,
+    pub degree: f64,
+    pub clip: bool,
+}
+
+/// Most activations [`envelope_mixed`] takes.
+pub const MAX_MIXED: usize = MAX_ENVELOPE;
+
+/// Moments of `max_a L_a` where `L_a = min(d_a, μ_a)` (clip) or `d_a μ_a`, for piecewise-linear
+/// `μ_a` and degrees in `[0, 1]`, exact: each interval between breakpoints is cut where a
+/// clipped line crosses its degree, so every `L_a` is linear on each piece; the upper envelope
+/// of those lines is walked and summed in closed form. `acts.len() <= MAX_MIXED`.
+pub fn envelope_mixed(table: &LinearTable, acts: &[Activation], grid: Grid) -> Moments {
+    let width = table.xs.len();
+    let mut acc: Moments = (0.0, 0.0);
+    let mut cuts = [0.0; MAX_MIXED + 2];
+    // Per activation non-zero on the interval: its values at the interval's ends, degree, clip.
+    let mut lines = [(0.0, 0.0, 0.0, false); MAX_MIXED];
+    let mut y0 = [0.0; MAX_MIXED];
+    let mut slope = [0.0; MAX_MIXED];
+    for (j, nonzero) in table.nonzero.iter().enumerate() {
+        let (b0, b1) = (table.bounds[j], table.bounds[j + 1]);
+        if b1 <= b0 {
+            continue;
+        }
+        let mut m = 0;
+        for &t in nonzero {
+            for a in acts.iter().filter(|a| a.term == t as u32) {
+                let row = t as usize * width;
+                lines[m] = (table.values[row + j], table.values[row + j + 1], a.degree, a.clip);
+                m += 1;
+            }
+        }
+        if m == 0 {
+            continue;
+        }
+        let (x0, x1) = (table.xs[j], table.xs[j + 1]);
+        let dx = x1 - x0;
+        let mut n = 1;
+        cuts[0] = x0;
+        for &(v0, v1, d, clip) in &lines[..m] {
+            if clip && (v0 - d) * (v1 - d) < 0.0 {
+                let x = x0 + (d - v0) / (v1 - v0) * dx;
+                if x > x0 && x < x1 {
+                    // Insertion keeps the cuts sorted (few of them).
+                    let mut k = n;
+                    while k > 1 && cuts[k - 1] > x {
+                        cuts[k] = cuts[k - 1];
+                        k -= 1;
+                    }
+                    cuts[k] = x;
+                    n += 1;
+                }
+            }
+        }
+        cuts[n] = x1;
+        for s in 0..n {
+            let (c0, c1) = (cuts[s], cuts[s + 1]);
+            let k0 = if s == 0 { b0 } else { boundary(grid, c0).clamp(b0, b1) };
+            let k1 = if s + 1 == n { b1 } else { boundary(grid, c1).clamp(b0, b1) };
+            if k1 <= k0 || c1 <= c0 {
+                continue;
+            }
+            let mut k = 0;
+            for &(v0, v1, d, clip) in &lines[..m] {
+                let at = |x: f64| v0 + (v1 - v0) * (x - x0) / dx;
+                let (p, q) = if n == 1 { (v0, v1) } else { (at(c0), at(c1)) };
+                let (p, q) = if clip { (p.min(d), q.min(d)) } else { (p * d, q * d) };
+                if p == 0.0 && q == 0.0 {
+                    continue;
+                }
+                y0[k] = p;
+                slope[k] = (q - p) / (c1 - c0);
+                k += 1;
+            }
+            if k == 1 {
+                table.add_line(&mut acc, k0, k1, y0[0] - slope[0] * c0, slope[0]);
+            } else {
+                walk(table, &y0[..k], &slope[..k], c0, c1, k0, k1, grid, &mut acc);
+            }
+        }
+    }
+    acc
+}
+
+/// Sums over grid indices `k0..k1` of the upper envelope of the lines `y0[t] + slope[t] (x - x0)`
+/// on `[x0, x1]`.
+#[allow(clippy::too_many_arguments)]
+fn walk(
+    table: &LinearTable,
+    y0: &[f64],
+    slope: &[f64],
+    x0: f64,
+    x1: f64,
+    k_start: usize,
+    k_end: usize,
+    grid: Grid,
+    acc: &mut Moments,
+) {
+    let k = y0.len();
+    if k == 0 {
+        return;
+    }
+    // The highest line at x0 (ties: the steeper), until a steeper line overtakes it.
+    let mut cur = 0;
+    for t in 1..k {
+        if y0[t] > y0[cur] || (y0[t] == y0[cur] && slope[t] > slope[cur]) {
+            cur = t;
+        }
+    }
+    let (mut pos, mut k0) = (x0, k_start);
+    loop {
+        let mut next = None;
+        let mut at = x1;
+        for t in 0..k {
+            if slope[t] > slope[cur] {
+                let x = x0 + (y0[cur] - y0[t]) / (slope[t] - slope[cur]);
+                if x > pos && x < at {
+                    at = x;
+                    next = Some(t);
+                }
+            }
+        }
+        let b = slope[cur];
+        let a = y0[cur] - b * x0;
+        let k1 = if next.is_some() { boundary(grid, at).clamp(k0, k_end) } else { k_end };
+        table.add_line(acc, k0, k1, a, b);
+        match next {
+            Some(t) => {
+                cur = t;
+                pos = at;
+                k0 = k1;
+            }
+            None => break,
+        }
+    }
 }

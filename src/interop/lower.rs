@@ -83,7 +83,7 @@ pub fn lower(engine: &Engine, sources: &SourceMap, fallback_name: &str) -> Plan 
                 t.height,
                 (v.min, v.max),
                 g,
-                false,
+                true, // piecewise-linear forms: the engine's closed-form centroid
             ));
         }
         plan.variables.push(PlanVariable {

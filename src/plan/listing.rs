@@ -179,7 +179,8 @@ pub fn listing(plan: &Plan) -> String {
             o.conjunction.keyword(),
             o.disjunction.keyword(),
             o.implication.keyword(),
-            o.aggregation.keyword(),
+            // A flat engine aggregates per output (its section below).
+            if plan.flat.is_some() { "per-output" } else { o.aggregation.keyword() },
             rs.stack_depth
         );
         for (k, r) in rs.rules.iter().enumerate() {
@@ -210,5 +211,33 @@ pub fn listing(plan: &Plan) -> String {
             );
         }
     }
+    if let Some(flat) = &plan.flat {
+        flat_section(w, plan, flat);
+    }
     out
+}
+
+/// The semantics of an imported engine (`plan::Flat`).
+fn flat_section(w: &mut String, plan: &Plan, flat: &Flat) {
+    let _ = writeln!(w, "\nflat engine ({})", flat.compat.keyword());
+    for b in &flat.blocks {
+        let _ = writeln!(w, "  block r{} activation {:?}", b.ruleset, b.activation);
+    }
+    for (v, i) in plan.inputs.iter().zip(&flat.inputs) {
+        let _ =
+            writeln!(w, "  input {} lock_range {} enabled {}", plan.var(*v).name, i.lock_range, i.enabled);
+    }
+    for (v, o) in plan.outputs.iter().zip(&flat.outputs) {
+        let _ = writeln!(
+            w,
+            "  output {} {} aggregation {} default {} lock_range {} lock_previous {} enabled {}",
+            plan.var(*v).name,
+            o.defuzzifier.name(),
+            o.aggregation.map_or("none", |a| a.keyword()),
+            if o.default.is_nan() { "nan".to_string() } else { num(o.default) },
+            o.lock_range,
+            o.lock_previous,
+            o.enabled
+        );
+    }
 }
