@@ -8,7 +8,8 @@
 //!
 //! - every corpus grammar (`grammars/**`, 41 files) parses in the compatible mode to exactly
 //!   PonyGE2's parse in `parsed-grammars.jsonl`: start symbol, rules in order, choices, symbols
-//!   (and its unit rules); the diagnostics each file gets are listed;
+//!   (and its unit rules), and the strict mode reads the same; the diagnostics each file gets
+//!   are listed (none);
 //! - every vector of `mapping-vectors.jsonl` (392) maps with `bnf::map` under the default options
 //!   (single-alternative rules read a codon) and its `max_wraps` to the expected `invalid`,
 //!   `phenotype` and `used_codons` (PonyGE2's canonical mapper; not its `linear_mapper`).
@@ -145,6 +146,12 @@ fn corpus_grammars_parse_as_ponyge2_parses_them() {
             failures.push(format!("{name}: unit rules {units:?}, expected {expected_units:?}"));
         }
         assert_eq!(record["python_mode"].as_bool(), Some(name.ends_with("pybnf")));
+        // The corpus has none of PonyGE2's silent cases: the strict mode reads the same grammar.
+        let text = std::fs::read_to_string(dir.join("grammars").join(name)).unwrap();
+        let strict = bnf::parse_with(FileId(0), &text, &ParseOptions { strict: true, ..options(record) });
+        if strict.grammar.as_ref() != Some(&g) {
+            failures.push(format!("{name}: the strict mode reads it differently: {:?}", strict.diagnostics));
+        }
     }
     println!("{} of {} grammars as PonyGE2 parses them", expected.len() - failures.len(), expected.len());
     assert!(

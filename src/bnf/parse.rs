@@ -154,7 +154,7 @@ pub fn parse_bytes(file: FileId, bytes: &[u8], options: &ParseOptions) -> Parsed
 /// Parses a grammar file's text; spans are in `file`.
 pub fn parse_with(file: FileId, text: &str, options: &ParseOptions) -> Parsed {
     let (normalized, offsets) = universal_newlines(text);
-    let mut p = Parser_ {
+    let mut p = Reader {
         file,
         offsets,
         strict: options.strict,
@@ -215,7 +215,8 @@ struct ReadRule {
     uses: Vec<(String, Span)>,
 }
 
-struct Parser_<'o> {
+/// The state of one read: where spans go, the mode, the `GE_RANGE` counts, the diagnostics.
+struct Reader<'o> {
     file: FileId,
     offsets: Vec<usize>,
     strict: bool,
@@ -223,7 +224,7 @@ struct Parser_<'o> {
     diags: Diagnostics,
 }
 
-impl Parser_<'_> {
+impl Reader<'_> {
     /// A span of the original text from a range of the normalised one.
     fn span(&self, start: usize, end: usize) -> Span {
         let map = |x: usize| x + self.offsets.partition_point(|&q| q < x);
