@@ -2,12 +2,12 @@
 //! the simulator, with checkpoints, a CSV and an SVG of the run, and the best ruleset as `.fzb`).
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use fzb::ge::{self, Checkpoint, Config, Problem};
-use fzb::sim::{self, Environment, Subset, Task};
+use fzb::sim::{Subset, Task};
 
 use super::{Disk, fail, write_out};
 
@@ -84,18 +84,6 @@ pub struct EvolveArgs {
     envs: String,
 }
 
-fn load_envs(dir: &str, task: &Task, fold: usize, subset: Subset) -> Result<Vec<Environment>, String> {
-    sim::fold_indices(fold, subset)
-        .into_iter()
-        .map(|i| {
-            let path = Path::new(dir).join(task.name()).join(format!("{}-{i:02}.json", task.name()));
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
-        })
-        .collect()
-}
-
 fn clock(secs: f64) -> String {
     let s = secs.max(0.0).round() as u64;
     format!("{}:{:02}", s / 60, s % 60)
@@ -155,9 +143,9 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
     } else {
         None
     };
-    let train = load_envs(&args.envs, &task, args.fold, Subset::Train)?;
-    let validation = load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
-    let test = load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    let train = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Train)?;
+    let validation = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
+    let test = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Test)?;
     std::fs::write(out.join("grammar.bnf"), fzb::bnf::print::print(&problem.grammar))
         .map_err(|e| e.to_string())?;
     let started = Instant::now();

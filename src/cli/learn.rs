@@ -9,7 +9,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use fzb::rl::{self, Checkpoint, Config, Encoding, Method, Options, Params, Problem, TraceMode};
-use fzb::sim::{self, Environment, Subset, Task};
+use fzb::sim::{Subset, Task};
 
 use super::{Disk, fail};
 
@@ -59,18 +59,6 @@ pub struct LearnArgs {
     /// The environment sets' folder.
     #[arg(long, default_value = "data/envs")]
     envs: String,
-}
-
-fn load_envs(dir: &str, task: &Task, fold: usize, subset: Subset) -> Result<Vec<Environment>, String> {
-    sim::fold_indices(fold, subset)
-        .into_iter()
-        .map(|i| {
-            let path = Path::new(dir).join(task.name()).join(format!("{}-{i:02}.json", task.name()));
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-            Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
-        })
-        .collect()
 }
 
 pub fn run(args: &LearnArgs) -> ExitCode {
@@ -127,9 +115,9 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
     } else {
         None
     };
-    let train = load_envs(&args.envs, &task, args.fold, Subset::Train)?;
-    let validation = load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
-    let test = load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    let train = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Train)?;
+    let validation = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
+    let test = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Test)?;
     eprintln!(
         "{} RL of `{}` on {}: {} module(s), {} inputs, {} actions (of {}), {} updates",
         method.as_str(),

@@ -82,6 +82,16 @@ fn read_env(path: &Path) -> Result<Environment, String> {
     Environment::from_json(&text).map_err(|e| format!("`{}`: {e}", path.display()))
 }
 
+/// The environments of `subset` of fold `fold` of `task`, from the sets in `dir`.
+pub(super) fn load_envs(
+    dir: &str,
+    task: &Task,
+    fold: usize,
+    subset: Subset,
+) -> Result<Vec<Environment>, String> {
+    sim::fold_indices(fold, subset).into_iter().map(|i| read_env(&env_path(dir, task, i))).collect()
+}
+
 fn env_path(dir: &str, task: &Task, index: usize) -> PathBuf {
     Path::new(dir).join(task.name()).join(format!("{}-{index:02}.json", task.name()))
 }

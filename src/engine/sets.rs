@@ -210,39 +210,7 @@ fn envelope(table: &LinearTable, degrees: &[f64], grid: Grid) -> Moments {
             }
             _ => {}
         }
-        // The highest line at x0 (ties: the steeper), until a steeper line overtakes it.
-        let mut cur = 0;
-        for t in 1..k {
-            if y0[t] > y0[cur] || (y0[t] == y0[cur] && slope[t] > slope[cur]) {
-                cur = t;
-            }
-        }
-        let (mut pos, mut k0) = (x0, k_start);
-        loop {
-            let mut next = None;
-            let mut at = x1;
-            for t in 0..k {
-                if slope[t] > slope[cur] {
-                    let x = x0 + (y0[cur] - y0[t]) / (slope[t] - slope[cur]);
-                    if x > pos && x < at {
-                        at = x;
-                        next = Some(t);
-                    }
-                }
-            }
-            let b = slope[cur];
-            let a = y0[cur] - b * x0;
-            let k1 = if next.is_some() { boundary(grid, at).clamp(k0, k_end) } else { k_end };
-            table.add_line(&mut acc, k0, k1, a, b);
-            match next {
-                Some(t) => {
-                    cur = t;
-                    pos = at;
-                    k0 = k1;
-                }
-                None => break,
-            }
-        }
+        walk(table, &y0[..k], &slope[..k], x0, x1, k_start, k_end, grid, &mut acc);
     }
     acc
 }
