@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use fzb::ge::{self, Checkpoint, Config, Problem};
-use fzb::sim::{Subset, Task};
+use fzb::sim::Task;
 
+use super::run_dir::{FoldEnvs, RunDir};
 use super::{Disk, fail, write_out};
 
 #[derive(clap::Args)]
@@ -131,21 +132,9 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
     let out = PathBuf::from(args.out.clone().unwrap_or_else(|| {
         format!("runs/{}-{}-{}-f{}-s{}", args.behavior, args.level, task.name(), args.fold, args.seed)
     }));
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create `{}`: {e}", out.display()))?;
-    let checkpoint_path = out.join("checkpoint.json");
-    let resume = if args.resume {
-        let text = std::fs::read_to_string(&checkpoint_path)
-            .map_err(|e| format!("cannot resume: `{}`: {e}", checkpoint_path.display()))?;
-        Some(
-            serde_json::from_str::<Checkpoint>(&text)
-                .map_err(|e| format!("`{}` is not a checkpoint: {e}", checkpoint_path.display()))?,
-        )
-    } else {
-        None
-    };
-    let train = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Train)?;
-    let validation = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
-    let test = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    let out = RunDir::create(out)?;
+    let resume: Option<Checkpoint> = out.resume(args.resume)?;
+    let FoldEnvs { train, validation, test } = FoldEnvs::load(&args.envs, &task, args.fold)?;
     std::fs::write(out.join("grammar.bnf"), fzb::bnf::print::print(&problem.grammar))
         .map_err(|e| e.to_string())?;
     let started = Instant::now();
@@ -153,11 +142,8 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
     let tty = std::io::stderr().is_terminal();
     let mut save_error = None;
     let mut on_generation = |g: &ge::Generation, c: &Checkpoint| {
-        // Save atomically: a run killed mid-write keeps the previous checkpoint.
-        let tmp = out.join("checkpoint.json.tmp");
-        let json = serde_json::to_string(c).expect("checkpoints serialise");
-        if let Err(e) = std::fs::write(&tmp, json).and_then(|_| std::fs::rename(&tmp, &checkpoint_path)) {
-            save_error = Some(format!("cannot save the checkpoint: {e}"));
+        if let Err(e) = out.save(c) {
+            save_error = Some(e);
         }
         let done = g.index + 1 - first;
         let left = config.generations - g.index - 1;

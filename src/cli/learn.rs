@@ -9,8 +9,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use fzb::rl::{self, Checkpoint, Config, Encoding, Method, Options, Params, Problem, TraceMode};
-use fzb::sim::{Subset, Task};
+use fzb::sim::Task;
 
+use super::run_dir::{FoldEnvs, RunDir};
 use super::{Disk, fail};
 
 #[derive(clap::Args)]
@@ -103,21 +104,9 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
             args.seed
         )
     }));
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create `{}`: {e}", out.display()))?;
-    let checkpoint_path = out.join("checkpoint.json");
-    let resume = if args.resume {
-        let text = std::fs::read_to_string(&checkpoint_path)
-            .map_err(|e| format!("cannot resume: `{}`: {e}", checkpoint_path.display()))?;
-        Some(
-            serde_json::from_str::<Checkpoint>(&text)
-                .map_err(|e| format!("`{}` is not a checkpoint: {e}", checkpoint_path.display()))?,
-        )
-    } else {
-        None
-    };
-    let train = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Train)?;
-    let validation = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Validation)?;
-    let test = super::sim::load_envs(&args.envs, &task, args.fold, Subset::Test)?;
+    let out = RunDir::create(out)?;
+    let resume: Option<Checkpoint> = out.resume(args.resume)?;
+    let FoldEnvs { train, validation, test } = FoldEnvs::load(&args.envs, &task, args.fold)?;
     eprintln!(
         "{} RL of `{}` on {}: {} module(s), {} inputs, {} actions (of {}), {} updates",
         method.as_str(),
@@ -135,10 +124,8 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
     let mut save_error = None;
     let mut on_checkpoint = |c: &Checkpoint| {
         // Atomically: a run killed mid-write keeps the previous checkpoint.
-        let tmp = out.join("checkpoint.json.tmp");
-        let json = serde_json::to_string(c).expect("checkpoints serialise");
-        if let Err(e) = std::fs::write(&tmp, json).and_then(|_| std::fs::rename(&tmp, &checkpoint_path)) {
-            save_error = Some(format!("cannot save the checkpoint: {e}"));
+        if let Err(e) = out.save(c) {
+            save_error = Some(e);
         }
         let Some(p) = c.curve.last() else { return };
         let done = (p.updates - first.min(p.updates)).max(1) as f64;
@@ -212,7 +199,7 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
         outcome.validation,
         outcome.test,
         if exported.is_empty() { "networks".to_string() } else { exported.join(", ") },
-        out.display()
+        out.dir.display()
     );
     Ok(())
 }

@@ -15,6 +15,7 @@ mod evolve;
 mod ge;
 mod learn;
 mod lint;
+mod run_dir;
 mod sim;
 
 #[derive(Parser)]

@@ -683,26 +683,19 @@ impl<'t> Parser<'t, '_> {
     }
 
     fn tnorm_setting(&mut self, what: &str) -> Option<TNorm> {
-        let ok = self.eat(&Tok::Colon) || self.eat(&Tok::Assign);
-        let Some((name, at)) = self.word().filter(|_| ok) else {
-            self.expected("`: NAME;`");
-            self.recover();
-            return None;
-        };
-        self.semi();
-        match tnorm(name) {
-            Some(t) => Some(t),
-            None => {
-                let mut d =
-                    C::BadOperator.error(format!("unknown {what} method `{name}`"), self.span(at), "unknown");
-                d.help = Some("the t-norms are MIN, PROD, BDIF, DMIN, NIPMIN and HAMACHER".into());
-                self.diags.push(d);
-                None
-            }
-        }
+        self.operator_setting(what, tnorm, "the t-norms are MIN, PROD, BDIF, DMIN, NIPMIN and HAMACHER")
     }
 
     fn or_setting(&mut self) -> Option<SNorm> {
+        self.operator_setting(
+            "OR",
+            snorm,
+            "the s-norms are MAX, ASUM (PROBOR), BSUM, DMAX, NIPMAX and EINSTEIN",
+        )
+    }
+
+    /// Reads `: NAME;` and looks the name up, reporting an unknown one with `help`.
+    fn operator_setting<T>(&mut self, what: &str, lookup: fn(&str) -> Option<T>, help: &str) -> Option<T> {
         let ok = self.eat(&Tok::Colon) || self.eat(&Tok::Assign);
         let Some((name, at)) = self.word().filter(|_| ok) else {
             self.expected("`: NAME;`");
@@ -710,16 +703,14 @@ impl<'t> Parser<'t, '_> {
             return None;
         };
         self.semi();
-        match snorm(name) {
-            Some(s) => Some(s),
-            None => {
-                let mut d =
-                    C::BadOperator.error(format!("unknown OR method `{name}`"), self.span(at), "unknown");
-                d.help = Some("the s-norms are MAX, ASUM (PROBOR), BSUM, DMAX, NIPMAX and EINSTEIN".into());
-                self.diags.push(d);
-                None
-            }
+        let found = lookup(name);
+        if found.is_none() {
+            let mut d =
+                C::BadOperator.error(format!("unknown {what} method `{name}`"), self.span(at), "unknown");
+            d.help = Some(help.into());
+            self.diags.push(d);
         }
+        found
     }
 
     fn rule_block(&mut self) {

@@ -10,8 +10,8 @@ use super::ir::*;
 use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
 use crate::plan::{
     Behavior, BehaviorKind, Block, Consequent, FLAT_FORMAT_VERSION, Flat, FlatDefuzzifier, FlatInput,
-    FlatOutput, Grid, Op, Operators, OutputSpec, Plan, Purpose, Role, Rule as PlanRule, Ruleset, SpanTable,
-    Target, Term, Variable as PlanVariable,
+    FlatOutput, Grid, Op, Operators, OutputSpec, Plan, Purpose, Role, Rule as PlanRule, Ruleset, Target,
+    Term, Variable as PlanVariable,
 };
 use crate::source::{SourceMap, Span};
 
@@ -52,20 +52,7 @@ fn spec_defuzzifier(d: FlatDefuzzifier) -> Defuzzifier {
 
 pub fn lower(engine: &Engine, sources: &SourceMap, fallback_name: &str) -> Plan {
     let name = if engine.name.is_empty() { fallback_name.to_string() } else { engine.name.clone() };
-    let mut plan = Plan {
-        format_version: FLAT_FORMAT_VERSION,
-        hierarchy: name.clone(),
-        modulation: Modulation::Extended,
-        variables: Vec::new(),
-        terms: Vec::new(),
-        inputs: Vec::new(),
-        outputs: Vec::new(),
-        steps: Vec::new(),
-        behaviors: Vec::new(),
-        rulesets: Vec::new(),
-        spans: SpanTable::default(),
-        flat: None,
-    };
+    let mut plan = Plan::empty(FLAT_FORMAT_VERSION, name.clone(), Modulation::Extended);
     let add = |plan: &mut Plan, v: &Variable, role: Role, out: Option<&Output>| {
         let id = plan.variables.len() as u32;
         let first = plan.terms.len() as u32;

@@ -273,6 +273,24 @@ pub struct SpanTable {
 }
 
 impl Plan {
+    /// A plan with nothing in it yet, for compilers to fill.
+    pub fn empty(format_version: u32, hierarchy: String, modulation: Modulation) -> Plan {
+        Plan {
+            format_version,
+            hierarchy,
+            modulation,
+            variables: Vec::new(),
+            terms: Vec::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            steps: Vec::new(),
+            behaviors: Vec::new(),
+            rulesets: Vec::new(),
+            spans: SpanTable::default(),
+            flat: None,
+        }
+    }
+
     /// Checks every index and size a plan read from a file could get wrong, so the engine can
     /// trust it. Compiled plans always pass.
     pub fn validate(&self) -> Result<(), String> {
