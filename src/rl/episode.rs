@@ -93,7 +93,8 @@ impl Brain {
             for m in 0..self.learners.len() {
                 let tr = &mut self.traces[m][i];
                 let r = std::mem::take(&mut self.pending[m][i]);
-                self.learners[m].learn(tr, r, Some(self.scratch[m].q[a]));
+                let next = self.scratch[m].q[a];
+                self.learners[m].learn(tr, r, Some(next), &mut self.scratch[m]);
                 self.learners[m].mark(tr, &self.features[m], a, &mut self.scratch[m]);
             }
         }
@@ -117,7 +118,7 @@ impl Brain {
         for m in 0..self.learners.len() {
             for i in 0..self.traces[m].len() {
                 let r = std::mem::take(&mut self.pending[m][i]);
-                self.learners[m].learn(&mut self.traces[m][i], r, None);
+                self.learners[m].learn(&mut self.traces[m][i], r, None, &mut self.scratch[m]);
             }
         }
     }
@@ -280,8 +281,8 @@ fn split(problem: &Problem, world: &World, r: f64, end: Option<Outcome>, out: &m
     }
 }
 
-/// Runs one episode of `task` in `env`. While learning, stops early once `budget` updates are
-/// reached (`stopped`); `on_update` runs after every decision with the update count.
+/// Runs one episode of `task` in `env`. Stops early once `budget` updates (while learning) or
+/// decisions (greedy) are reached (`stopped`); `on_update` runs after every decision with the update count.
 pub fn run(
     agent: &mut Agent,
     task: Task,
@@ -303,7 +304,8 @@ pub fn run(
             *c = agent.act(i, &sensors).map_err(|e| format!("{}, step {steps}: {e}", env.name))?;
             let b = agent.brain();
             on_update(&b);
-            if learning && b.updates() >= budget {
+            let done = if learning { b.updates() } else { b.chosen.iter().sum() };
+            if done >= budget {
                 return Ok(Run { reward: total, steps, outcome, stopped: true });
             }
         }
@@ -321,4 +323,31 @@ pub fn run(
         }
     }
     Ok(Run { reward: total, steps, outcome, stopped: false })
+}
+
+/// Greedy decisions of `learners`, episode after episode over `envs` (cycled), until `n` are made:
+/// acting without learning, the baseline of the learning benchmark. Returns the total reward.
+pub fn decisions(
+    problem: &Arc<Problem>,
+    learners: &[Learner],
+    envs: &[Environment],
+    n: u64,
+) -> Result<f64, String> {
+    let (mut left, mut total) = (n, 0.0);
+    for env in envs.iter().cycle() {
+        if left == 0 {
+            break;
+        }
+        let brain = Brain::new(
+            problem.clone(),
+            learners.to_vec(),
+            env.agents.len(),
+            false,
+            rand::SeedableRng::seed_from_u64(0),
+        );
+        let mut agent = Agent::new(problem.clone(), brain)?;
+        total += run(&mut agent, problem.task, env, left, &mut |_| {})?.reward;
+        left -= left.min(agent.brain().chosen.iter().sum());
+    }
+    Ok(total)
 }

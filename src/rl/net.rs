@@ -60,7 +60,30 @@ impl Net {
             }
             *a = logistic(s);
         }
-        let out = &w[h * (n + 1)..];
+        self.output(act)
+    }
+
+    /// Q(x) reading only the inputs `active` (in increasing order; the others are 0): the
+    /// one-hot state encodings have a few non-zero inputs of dozens. Same value as
+    /// [`Net::forward`], since the skipped terms are zeros.
+    pub fn forward_sparse(&self, x: &[f64], active: &[usize], act: &mut [f64]) -> f64 {
+        let (n, h) = (self.inputs, self.hidden);
+        let w = &self.weights;
+        for (j, a) in act.iter_mut().enumerate().take(h) {
+            let row = &w[j * (n + 1)..(j + 1) * (n + 1)];
+            let mut s = row[n];
+            for &i in active {
+                s += row[i] * x[i];
+            }
+            *a = logistic(s);
+        }
+        self.output(act)
+    }
+
+    /// The linear output unit over the hidden activations.
+    fn output(&self, act: &[f64]) -> f64 {
+        let (n, h) = (self.inputs, self.hidden);
+        let out = &self.weights[h * (n + 1)..];
         let mut y = out[h];
         for (wj, aj) in out[..h].iter().zip(act.iter()) {
             y += wj * aj;

@@ -18,6 +18,16 @@ use serde::{Deserialize, Serialize};
 
 use super::net::{Net, hidden_units};
 
+/// A trace whose magnitude falls below this is set to 0 (docs/rl.md, "Speed"). Traces decay by
+/// γλ ≈ 0.25 per step, so one is cut about 16 steps after its pair was marked; its share of a
+/// weight change is then below α · |δ| · 1e-10. Without the cut every trace would decay for ~500
+/// steps into subnormal numbers, and every network would be updated at every step.
+pub const TRACE_CUTOFF: f64 = 1e-10;
+
+/// A momentum term whose magnitude falls below this is set to 0 (it shrinks by μ = 0.01 per step
+/// once its network's traces are cut, so this takes a few steps).
+pub const VELOCITY_CUTOFF: f64 = 1e-15;
+
 /// How a trace over network weights is "replaced" (the seed says replacing traces; for a
 /// network the rule is ours — docs/rl.md, "Traces").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -84,21 +94,35 @@ pub struct Learner {
     pub velocity: Vec<Vec<f64>>,
     /// Q-value updates made so far.
     pub updates: u64,
+    /// Per network: some momentum term is non-zero (else, with no trace either, an update
+    /// leaves it unchanged and is skipped).
+    #[serde(default)]
+    pub moving: Vec<bool>,
 }
 
 /// One agent's eligibility traces and its marked pair.
 #[derive(Clone, Debug)]
 pub struct Traces {
     pub e: Vec<Vec<f64>>,
+    /// Per network: some trace is non-zero.
+    pub live: Vec<bool>,
     /// `(action, Q(s, a))` of the marked pair, if any.
     pub marked: Option<(usize, f64)>,
 }
 
-/// Scratch buffers, so that a step allocates nothing.
+/// Scratch buffers, so that a step allocates nothing, and a cache of Q-values: the one-hot
+/// states last for many steps while an update moves only the few networks with a trace, so
+/// [`Learner::q_values`] recomputes only the networks [`Learner::learn`] moved or all of them
+/// when the input changed. Pass a learner the same scratch for both calls.
 #[derive(Clone, Debug)]
 pub struct Scratch {
     act: Vec<f64>,
     grad: Vec<f64>,
+    /// The input of the last [`Learner::q_values`] call and its non-zero entries.
+    x: Vec<f64>,
+    active: Vec<usize>,
+    /// Per network: `q` holds its value at `x` with its current weights.
+    fresh: Vec<bool>,
     /// Q of every action in the last [`Learner::q_values`] call.
     pub q: Vec<f64>,
 }
@@ -114,7 +138,8 @@ impl Learner {
         let nets: Vec<Net> =
             (0..actions).map(|a| Net::seeded(inputs, hidden, params.weight_range, seed, a as u64)).collect();
         let velocity = nets.iter().map(|n| vec![0.0; n.weights.len()]).collect();
-        Learner { params, nets, velocity, updates: 0 }
+        let moving = vec![false; nets.len()];
+        Learner { params, nets, velocity, updates: 0, moving }
     }
 
     pub fn actions(&self) -> usize {
@@ -126,18 +151,40 @@ impl Learner {
     }
 
     pub fn traces(&self) -> Traces {
-        Traces { e: self.nets.iter().map(|n| vec![0.0; n.weights.len()]).collect(), marked: None }
+        Traces {
+            e: self.nets.iter().map(|n| vec![0.0; n.weights.len()]).collect(),
+            live: vec![false; self.nets.len()],
+            marked: None,
+        }
     }
 
     pub fn scratch(&self) -> Scratch {
         let (h, w) = self.nets.first().map_or((0, 0), |n| (n.hidden, n.weights.len()));
-        Scratch { act: vec![0.0; h], grad: vec![0.0; w], q: vec![0.0; self.nets.len()] }
+        let a = self.nets.len();
+        Scratch {
+            act: vec![0.0; h],
+            grad: vec![0.0; w],
+            x: Vec::new(),
+            active: Vec::new(),
+            fresh: vec![false; a],
+            q: vec![0.0; a],
+        }
     }
 
     /// Q(x, a) for every action, into `scratch.q`.
     pub fn q_values(&self, x: &[f64], scratch: &mut Scratch) {
-        for (q, net) in scratch.q.iter_mut().zip(&self.nets) {
-            *q = net.forward(x, &mut scratch.act);
+        if scratch.x != x {
+            scratch.x.clear();
+            scratch.x.extend_from_slice(x);
+            scratch.active.clear();
+            scratch.active.extend(x.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i));
+            scratch.fresh.fill(false);
+        }
+        for ((q, net), fresh) in scratch.q.iter_mut().zip(&self.nets).zip(&mut scratch.fresh) {
+            if !*fresh {
+                *q = net.forward_sparse(x, &scratch.active, &mut scratch.act);
+                *fresh = true;
+            }
         }
     }
 
@@ -162,18 +209,34 @@ impl Learner {
     }
 
     /// Learns from the marked pair: `r` was received after it, and `next` is `Some(Q(s', a'))`
-    /// unless `s'` is terminal. Decays the traces. No-op when no pair is marked.
-    pub fn learn(&mut self, traces: &mut Traces, r: f64, next: Option<f64>) {
+    /// unless `s'` is terminal. Decays the traces. No-op when no pair is marked. Marks the
+    /// networks it moves as stale in `scratch`'s Q cache.
+    pub fn learn(&mut self, traces: &mut Traces, r: f64, next: Option<f64>, scratch: &mut Scratch) {
         let Some((_, q_sa)) = traces.marked.take() else { return };
         let p = &self.params;
         let delta = r + next.map_or(0.0, |q| p.gamma * q) - q_sa;
         let (step, mu, decay) = (p.alpha * delta, p.momentum, p.gamma * p.lambda);
-        for ((net, vel), e) in self.nets.iter_mut().zip(&mut self.velocity).zip(&mut traces.e) {
+        if self.moving.len() != self.nets.len() {
+            self.moving = vec![true; self.nets.len()];
+        }
+        let nets = self.nets.iter_mut().zip(&mut self.velocity).zip(&mut traces.e);
+        for (b, ((net, vel), e)) in nets.enumerate() {
+            if !traces.live[b] && !self.moving[b] {
+                continue; // every trace and momentum term is 0: the weights would not move
+            }
+            let (mut live, mut moving) = (false, false);
             for ((w, v), ei) in net.weights.iter_mut().zip(vel.iter_mut()).zip(e.iter_mut()) {
                 let dw = step * *ei + mu * *v;
                 *w += dw;
-                *v = dw;
-                *ei *= decay;
+                *v = if dw.abs() < VELOCITY_CUTOFF { 0.0 } else { dw };
+                *ei = if (*ei * decay).abs() < TRACE_CUTOFF { 0.0 } else { *ei * decay };
+                live |= *ei != 0.0;
+                moving |= *v != 0.0;
+            }
+            traces.live[b] = live;
+            self.moving[b] = moving;
+            if let Some(f) = scratch.fresh.get_mut(b) {
+                *f = false;
             }
         }
         self.updates += 1;
@@ -200,7 +263,8 @@ impl Learner {
                         }
                     }
                 }
-            } else {
+                traces.live[b] = true;
+            } else if traces.live[b] {
                 match mode {
                     TraceMode::Accumulating => {}
                     TraceMode::Replacing => {
@@ -213,7 +277,10 @@ impl Learner {
                             }
                         }
                     }
-                    TraceMode::ReplacingReset => e.fill(0.0),
+                    TraceMode::ReplacingReset => {
+                        e.fill(0.0);
+                        traces.live[b] = false;
+                    }
                 }
             }
         }
@@ -224,6 +291,7 @@ impl Learner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
 
     /// One update by hand: a 1-input network (2 hidden units), two actions, accumulating traces.
     #[test]
@@ -244,7 +312,7 @@ mod tests {
         assert!((tr.marked.unwrap().1 - q).abs() < 1e-12);
         // r = 1, Q(s', a') = 0.5: δ = 1 + 0.99·0.5 − Q.
         let delta = 1.0 + 0.99 * 0.5 - q;
-        l.learn(&mut tr, 1.0, Some(0.5));
+        l.learn(&mut tr, 1.0, Some(0.5), &mut s);
         // ∂Q/∂w1 = v1 h1 (1 − h1) x, ∂Q/∂b1 = v1 h1 (1 − h1), ∂Q/∂v1 = h1, ∂Q/∂c = 1.
         let g = [
             h1 * (1.0 - h1) * 2.0,
@@ -265,10 +333,10 @@ mod tests {
         assert_eq!(l.nets[1].weights, before1, "a network without trace does not move");
         assert_eq!(l.updates, 1);
         // A second update with no marked pair is a no-op; momentum carries the next change.
-        l.learn(&mut tr, 5.0, None);
+        l.learn(&mut tr, 5.0, None, &mut s);
         assert_eq!(l.updates, 1);
         tr.marked = Some((0, 0.0));
-        l.learn(&mut tr, 0.0, None);
+        l.learn(&mut tr, 0.0, None, &mut s);
         let dw0 = 0.01 * delta * g[6];
         assert!((l.velocity[0][6] - 0.5 * dw0).abs() < 1e-12, "δ = 0: only momentum moves");
     }
@@ -282,7 +350,7 @@ mod tests {
         let (mut tr, mut s) = (l.traces(), l.scratch());
         for _ in 0..5 {
             l.mark(&mut tr, &[1.0, 0.0], 0, &mut s);
-            l.learn(&mut tr, 0.0, Some(0.0));
+            l.learn(&mut tr, 0.0, Some(0.0), &mut s);
         }
         let mut g = vec![0.0; l.nets[0].weights.len()];
         let mut act = vec![0.0; l.nets[0].hidden];
@@ -295,6 +363,28 @@ mod tests {
         let n = &l.nets[0];
         for j in 0..n.hidden {
             assert_eq!(tr.e[0][n.input_weight(j, 0)], 0.0);
+        }
+    }
+
+    /// The Q cache and the sparse forward pass change nothing: over a random walk of states,
+    /// actions and rewards, the cached Q-values equal a fresh dense computation bit for bit.
+    #[test]
+    fn cached_q_values_equal_fresh_ones() {
+        let mut l = Learner::new(6, 4, Params::default(), 5);
+        let (mut tr, mut s) = (l.traces(), l.scratch());
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut act = vec![0.0; l.nets[0].hidden];
+        for step in 0..400 {
+            let k = if step % 7 < 4 { 1 } else { rng.random_range(0..6) }; // states repeat
+            let x: Vec<f64> = (0..6).map(|i| if i == k || i == 5 { 1.0 } else { 0.0 }).collect();
+            l.q_values(&x, &mut s);
+            for (a, q) in s.q.iter().enumerate() {
+                assert_eq!(q.to_bits(), l.nets[a].forward(&x, &mut act).to_bits(), "step {step}");
+            }
+            let a = l.choose(&s.q, &mut rng);
+            let next = s.q[a];
+            l.learn(&mut tr, rng.random_range(-1.0..1.0), Some(next), &mut s);
+            l.mark(&mut tr, &x, a, &mut s);
         }
     }
 }
