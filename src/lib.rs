@@ -5,6 +5,7 @@
 //! The library does no I/O: files reach it through a [`FileProvider`].
 
 pub mod bnf;
+pub mod chart;
 pub mod check;
 pub mod diagnostic;
 pub mod engine;

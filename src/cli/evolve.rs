@@ -1,15 +1,13 @@
 //! `fzb grammar` (derive a composite's BNF grammar) and `fzb evolve` (grammatical evolution in
 //! the simulator, with checkpoints, a CSV and an SVG of the run, and the best ruleset as `.fzb`).
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 use fzb::ge::{self, Checkpoint, Config, Problem};
 use fzb::sim::Task;
 
-use super::run_dir::{FoldEnvs, RunDir};
+use super::run_dir::{FoldEnvs, Progress, RunDir};
 use super::{Disk, fail, write_out};
 
 #[derive(clap::Args)]
@@ -85,11 +83,6 @@ pub struct EvolveArgs {
     envs: String,
 }
 
-fn clock(secs: f64) -> String {
-    let s = secs.max(0.0).round() as u64;
-    format!("{}:{:02}", s / 60, s % 60)
-}
-
 pub fn evolve(args: &EvolveArgs) -> ExitCode {
     match evolve_inner(args) {
         Ok(()) => ExitCode::SUCCESS,
@@ -137,37 +130,27 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
     let FoldEnvs { train, validation, test } = FoldEnvs::load(&args.envs, &task, args.fold)?;
     std::fs::write(out.join("grammar.bnf"), fzb::bnf::print::print(&problem.grammar))
         .map_err(|e| e.to_string())?;
-    let started = Instant::now();
-    let first = resume.as_ref().map_or(0, |c| c.next);
-    let tty = std::io::stderr().is_terminal();
+    let progress = Progress::new(resume.as_ref().map_or(0, |c| c.next) as u64, config.generations as u64);
     let mut save_error = None;
     let mut on_generation = |g: &ge::Generation, c: &Checkpoint| {
         if let Err(e) = out.save(c) {
             save_error = Some(e);
         }
-        let done = g.index + 1 - first;
-        let left = config.generations - g.index - 1;
-        let eta = started.elapsed().as_secs_f64() / done as f64 * left as f64;
-        let line = format!(
-            "gen {:>3}/{}  best {:>8.2}  mean {:>8.2}  valid {:>3.0}%  validation {:>8.2}  ETA {}",
-            g.index + 1,
-            config.generations,
-            g.best_train,
-            g.mean_train,
-            100.0 * g.valid,
-            g.validation,
-            clock(eta)
+        progress.show(
+            (g.index + 1) as u64,
+            &format!(
+                "gen {:>3}/{}  best {:>8.2}  mean {:>8.2}  valid {:>3.0}%  validation {:>8.2}",
+                g.index + 1,
+                config.generations,
+                g.best_train,
+                g.mean_train,
+                100.0 * g.valid,
+                g.validation
+            ),
         );
-        if tty {
-            eprint!("\r{line}");
-        } else {
-            eprintln!("{line}");
-        }
     };
     let outcome = ge::run(&problem, &config, &train, &validation, &test, resume, &mut on_generation)?;
-    if tty {
-        eprintln!();
-    }
+    progress.finish();
     if let Some(e) = save_error {
         return Err(e);
     }
@@ -191,7 +174,7 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
         "file": args.file, "behavior": args.behavior, "level": args.level, "task": task.name(),
         "fold": args.fold, "seed": args.seed, "generations": config.generations, "population": config.population,
         "best_generation": outcome.best_generation, "validation": outcome.validation, "test": outcome.test,
-        "best_rules": outcome.best_phenotype, "seconds": started.elapsed().as_secs_f64(),
+        "best_rules": outcome.best_phenotype, "seconds": progress.seconds(),
     });
     std::fs::write(out.join("summary.json"), format!("{summary:#}\n")).map_err(|e| e.to_string())?;
     println!(

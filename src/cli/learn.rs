@@ -2,16 +2,14 @@
 //! with a progress line, checkpoints (`--resume` continues a killed run to the same result), the
 //! learning curve as CSV and SVG, and the best-of-run policy as a crisp table and a `.fzb` file.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::Instant;
 
 use fzb::rl::{self, Checkpoint, Config, Encoding, Method, Options, Params, Problem, TraceMode};
 use fzb::sim::Task;
 
-use super::run_dir::{FoldEnvs, RunDir};
+use super::run_dir::{FoldEnvs, Progress, RunDir};
 use super::{Disk, fail};
 
 #[derive(clap::Args)]
@@ -118,9 +116,7 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
         problem.all_actions,
         config.updates
     );
-    let started = Instant::now();
-    let first = resume.as_ref().map_or(0, |c| c.learners[0].updates);
-    let tty = std::io::stderr().is_terminal();
+    let progress = Progress::new(resume.as_ref().map_or(0, |c| c.learners[0].updates), config.updates);
     let mut save_error = None;
     let mut on_checkpoint = |c: &Checkpoint| {
         // Atomically: a run killed mid-write keeps the previous checkpoint.
@@ -128,30 +124,17 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
             save_error = Some(e);
         }
         let Some(p) = c.curve.last() else { return };
-        let done = (p.updates - first.min(p.updates)).max(1) as f64;
-        let eta =
-            started.elapsed().as_secs_f64() / done * (config.updates - p.updates.min(config.updates)) as f64;
         let best = c.best.as_ref().map_or(f64::NAN, |(i, _)| c.curve[*i].validation);
-        let line = format!(
-            "updates {:>9}/{}  episodes {:>5}  train {:>8.2}  validation {:>8.2}  best {:>8.2}  ETA {}s",
+        progress.show(
             p.updates,
-            config.updates,
-            p.episodes,
-            p.train,
-            p.validation,
-            best,
-            eta.round()
+            &format!(
+                "updates {:>9}  episodes {:>5}  train {:>8.2}  validation {:>8.2}  best {:>8.2}",
+                p.updates, p.episodes, p.train, p.validation, best
+            ),
         );
-        if tty {
-            eprint!("\r{line}");
-        } else {
-            eprintln!("{line}");
-        }
     };
     let outcome = rl::run(&problem, &config, &train, &validation, &test, resume, &mut on_checkpoint)?;
-    if tty {
-        eprintln!();
-    }
+    progress.finish();
     if let Some(e) = save_error {
         return Err(e);
     }
@@ -187,10 +170,11 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
     }
     let summary = serde_json::json!({
         "file": args.file, "behavior": args.behavior, "level": args.level, "task": task.name(),
-        "method": method.as_str(), "fold": args.fold, "seed": args.seed, "updates": config.updates,
+        "method": method.as_str(), "hierarchy": args.hierarchy, "prune": !args.no_prune,
+        "fold": args.fold, "seed": args.seed, "updates": config.updates,
         "snapshot_every": config.snapshot_every, "encoding": args.encoding, "traces": args.traces,
         "actions": problem.actions.len(), "best_updates": outcome.curve[outcome.best_point].updates,
-        "validation": outcome.validation, "test": outcome.test, "seconds": started.elapsed().as_secs_f64(),
+        "validation": outcome.validation, "test": outcome.test, "seconds": progress.seconds(),
     });
     write(&out.join("summary.json"), &format!("{summary:#}\n"))?;
     println!(
@@ -219,4 +203,45 @@ fn fzb_file(args: &LearnArgs, task: Task, rules: &str) -> Result<String, String>
     let text = p.best_source(rules)?;
     p.plan(&p.splice(rules)?)?;
     Ok(text)
+}
+
+/// The best-of-run policy of a finished run directory, rebuilt from its `summary.json` (file,
+/// behavior, level, method, encoding) and `best-networks.json`: what `fzb score RUN_DIR` runs.
+pub fn load_policy(dir: &Path, task: Task) -> Result<(Arc<Problem>, Vec<rl::Learner>), String> {
+    let read = |name: &str| {
+        let p = dir.join(name);
+        std::fs::read_to_string(&p)
+            .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
+    };
+    let summary: serde_json::Value = serde_json::from_str(&read("summary.json")?)
+        .map_err(|e| format!("`{}`: {e}", dir.join("summary.json").display()))?;
+    let text = |k: &str| {
+        summary
+            .get(k)
+            .and_then(|v| v.as_str())
+            .map(str::to_string)
+            .ok_or_else(|| format!("`{}` has no `{k}`", dir.join("summary.json").display()))
+    };
+    let options = Options {
+        method: Method::parse(&text("method")?)?,
+        encoding: Encoding::parse(&text("encoding")?)?,
+        prune: summary.get("prune").and_then(|v| v.as_bool()).unwrap_or(true),
+        hierarchy: summary.get("hierarchy").and_then(|v| v.as_str()).map(str::to_string),
+    };
+    let problem = Problem::new(&text("file")?, &Disk, &text("behavior")?, &text("level")?, task, &options)?;
+    let learners: Vec<rl::Learner> = serde_json::from_str(&read("best-networks.json")?)
+        .map_err(|e| format!("`{}`: {e}", dir.join("best-networks.json").display()))?;
+    let fits = learners.len() == problem.modules.len()
+        && learners
+            .iter()
+            .zip(&problem.modules)
+            .all(|(l, m)| l.inputs() == m.inputs(problem.encoding) && l.actions() == problem.actions.len());
+    if !fits {
+        return Err(format!(
+            "the networks in `{}` do not fit `{}` as it is now (was the file changed since the run?)",
+            dir.display(),
+            text("file")?
+        ));
+    }
+    Ok((Arc::new(problem), learners))
 }

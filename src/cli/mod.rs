@@ -15,6 +15,7 @@ mod evolve;
 mod ge;
 mod learn;
 mod lint;
+mod report;
 mod run_dir;
 mod sim;
 
@@ -73,6 +74,8 @@ enum Command {
     Evolve(evolve::EvolveArgs),
     /// Learn a behavior by Sarsa(λ) in the simulator (composite, modular or monolithic).
     Learn(learn::LearnArgs),
+    /// Compare finished `fzb learn` runs: a table per method and level, and learning curves.
+    Report(report::ReportArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -151,6 +154,7 @@ pub fn run() -> ExitCode {
         Command::Grammar(args) => evolve::grammar(&args),
         Command::Evolve(args) => evolve::evolve(&args),
         Command::Learn(args) => learn::run(&args),
+        Command::Report(args) => report::run(&args),
     }
 }
 

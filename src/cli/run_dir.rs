@@ -1,7 +1,10 @@
 //! What `fzb evolve` and `fzb learn` share about a run: its output directory, the checkpoint in
-//! it (read for `--resume`, saved atomically after each step) and the three subsets of its fold.
+//! it (read for `--resume`, saved atomically after each step), the three subsets of its fold and
+//! the progress bar on standard error.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::time::Instant;
 
 use fzb::sim::{Environment, Subset, Task};
 use serde::Serialize;
@@ -63,5 +66,60 @@ impl FoldEnvs {
             validation: load(Subset::Validation)?,
             test: load(Subset::Test)?,
         })
+    }
+}
+
+/// A progress bar on standard error: redrawn in place on a terminal, one line per update
+/// otherwise (logs). The ETA extrapolates from the work done in this process (a resumed run
+/// does not count the work before it).
+pub(super) struct Progress {
+    started: Instant,
+    first: u64,
+    total: u64,
+    tty: bool,
+}
+
+fn clock(secs: f64) -> String {
+    let s = secs.max(0.0).round() as u64;
+    format!("{}:{:02}", s / 60, s % 60)
+}
+
+impl Progress {
+    /// `first` units were done before this process started, of `total`.
+    pub fn new(first: u64, total: u64) -> Progress {
+        Progress { started: Instant::now(), first, total: total.max(1), tty: std::io::stderr().is_terminal() }
+    }
+
+    /// Shows `done` of the total with `text` after the bar.
+    pub fn show(&self, done: u64, text: &str) {
+        let frac = (done as f64 / self.total as f64).clamp(0.0, 1.0);
+        let width = 24;
+        let full = (frac * width as f64).round() as usize;
+        let here = done.saturating_sub(self.first).max(1) as f64;
+        let eta = self.started.elapsed().as_secs_f64() / here * self.total.saturating_sub(done) as f64;
+        let line = format!(
+            "[{}{}] {:>3.0}%  {text}  ETA {}",
+            "#".repeat(full),
+            "-".repeat(width - full),
+            100.0 * frac,
+            clock(eta)
+        );
+        if self.tty {
+            eprint!("\r{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    }
+
+    /// Seconds since this process started the work.
+    pub fn seconds(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Ends the bar's line on a terminal.
+    pub fn finish(&self) {
+        if self.tty {
+            eprintln!();
+        }
     }
 }

@@ -31,7 +31,8 @@ pub struct SimulateArgs {
 
 #[derive(clap::Args)]
 pub struct ScoreArgs {
-    /// The hierarchy's .fzb file.
+    /// The hierarchy's .fzb file, or a finished `fzb learn` run directory (its best-of-run
+    /// policy, as learned: greedy on the networks).
     file: String,
     #[arg(long)]
     hierarchy: Option<String>,
@@ -203,13 +204,35 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             }
         }
     }
-    let plan = match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
-        Ok(p) => p,
-        Err(c) => return c,
-    };
-    let episodes = match sim::score(&plan, task, &envs) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
+    let episodes = if Path::new(&args.file).is_dir() {
+        // A finished `fzb learn` run: its best-of-run policy, acting greedily.
+        let scored =
+            super::learn::load_policy(Path::new(&args.file), task).and_then(|(problem, learners)| {
+                let runs = fzb::rl::evaluate(&problem, &learners, &envs)?;
+                Ok(envs
+                    .iter()
+                    .zip(runs)
+                    .map(|(env, r)| sim::Episode {
+                        env: env.name.clone(),
+                        reward: r.reward,
+                        steps: r.steps,
+                        outcome: r.outcome,
+                    })
+                    .collect::<Vec<_>>())
+            });
+        match scored {
+            Ok(e) => e,
+            Err(e) => return fail(e),
+        }
+    } else {
+        let plan = match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
+            Ok(p) => p,
+            Err(c) => return c,
+        };
+        match sim::score(&plan, task, &envs) {
+            Ok(e) => e,
+            Err(e) => return fail(e),
+        }
     };
     let mean = sim::mean_reward(&episodes);
     if args.format == "json" {

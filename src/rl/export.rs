@@ -9,6 +9,7 @@
 
 use super::problem::{Encoding, Problem, StateVar};
 use super::sarsa::Learner;
+use crate::chart::{Chart, Series};
 
 /// Tables beyond this many rows are refused.
 pub const MAX_ROWS: usize = 200_000;
@@ -143,63 +144,18 @@ pub fn rules(problem: &Problem, rows: &[Row]) -> String {
     s
 }
 
-/// The learning curve (updates → mean reward) as a small SVG: validation and training.
+/// The learning curve (updates → mean reward) as an SVG: validation and training.
 pub fn svg(curve: &[super::Point], title: &str) -> String {
-    use std::fmt::Write;
-    let (w, h, m) = (720.0, 400.0, 55.0);
-    let vals: Vec<f64> =
-        curve.iter().flat_map(|p| [p.train, p.validation]).filter(|v| v.is_finite()).collect();
-    let (mut lo, mut hi) = vals.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
-    if vals.is_empty() {
-        (lo, hi) = (0.0, 1.0);
+    let line = |f: fn(&super::Point) -> f64| curve.iter().map(|p| (p.updates as f64, f(p))).collect();
+    Chart {
+        title: title.into(),
+        x_label: "Q-value updates".into(),
+        y_label: "mean reward per episode".into(),
+        log_x: false,
+        series: vec![
+            Series::new("training (exploring)", "#aec7e8", line(|p| p.train)),
+            Series::new("validation (greedy)", "#d62728", line(|p| p.validation)),
+        ],
     }
-    if hi - lo < 1e-9 {
-        hi = lo + 1.0;
-    }
-    let umax = curve.iter().map(|p| p.updates).max().unwrap_or(1).max(1) as f64;
-    let x = |u: f64| m + u / umax * (w - 2.0 * m);
-    let y = |v: f64| h - m - (v - lo) / (hi - lo) * (h - 2.0 * m);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
-    let esc = title.replace('&', "&amp;").replace('<', "&lt;");
-    let _ = writeln!(s, r##"<text x="{m}" y="20" font-size="14">{esc}</text>"##);
-    let _ = writeln!(
-        s,
-        r##"<line x1="{m}" y1="{b}" x2="{r}" y2="{b}" stroke="#333"/><line x1="{m}" y1="{m}" x2="{m}" y2="{b}" stroke="#333"/>"##,
-        b = h - m,
-        r = w - m
-    );
-    for k in 0..=4 {
-        let v = lo + (hi - lo) * k as f64 / 4.0;
-        let _ = writeln!(s, r##"<text x="4" y="{:.1}">{v:.1}</text>"##, y(v) + 4.0);
-        let u = umax * k as f64 / 4.0;
-        let _ = writeln!(s, r##"<text x="{:.1}" y="{:.1}">{u:.0}</text>"##, x(u) - 10.0, h - m + 16.0);
-    }
-    let _ = writeln!(s, r##"<text x="{:.1}" y="{:.1}">Q-value updates</text>"##, w / 2.0 - 40.0, h - 10.0);
-    type Get = fn(&super::Point) -> f64;
-    let series: [(&str, &str, Get); 2] = [
-        ("training (exploring)", "#aec7e8", |p| p.train),
-        ("validation (greedy)", "#d62728", |p| p.validation),
-    ];
-    for (k, (name, color, f)) in series.iter().enumerate() {
-        let pts: Vec<String> =
-            curve.iter().map(|p| format!("{:.1},{:.1}", x(p.updates as f64), y(f(p)))).collect();
-        let _ = writeln!(
-            s,
-            r##"<polyline fill="none" stroke="{color}" stroke-width="2" points="{}"/>"##,
-            pts.join(" ")
-        );
-        let _ = writeln!(
-            s,
-            r##"<text x="{:.1}" y="{:.1}" fill="{color}">{name}</text>"##,
-            w - 230.0,
-            40.0 + 16.0 * k as f64
-        );
-    }
-    s.push_str("</svg>\n");
-    s
+    .svg()
 }

@@ -9,6 +9,7 @@
 //! - `episode.rs` — the episode loop that feeds every step's reward to the learner.
 //! - `run.rs` — training, snapshots, validation curve, best of run, checkpoints.
 //! - `export.rs` — a learned policy as a crisp table (seed appendix D) and as `.fzb` rules.
+//! - `report.rs` — several runs compared: table C.1's numbers and mean learning curves.
 //!
 //! No I/O: environments and checkpoints come in and go out as values (the CLI reads and writes).
 
@@ -16,6 +17,7 @@ pub mod episode;
 pub mod export;
 pub mod net;
 pub mod problem;
+pub mod report;
 pub mod run;
 pub mod sarsa;
 

@@ -1,0 +1,184 @@
+//! A small SVG line chart, the one picture format of fzb's run outputs: GE's fitness per
+//! generation, RL's learning curve and `fzb report`'s comparison of runs. Linear or log₁₀ x axis,
+//! a linear y axis fitted to the finite values, a legend; points that are not finite (or whose x
+//! is not positive on a log axis) are left out of their line.
+
+use std::fmt::Write;
+
+/// One line: legend, colour (any SVG colour) and `(x, y)` points in x order.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub color: String,
+    pub points: Vec<(f64, f64)>,
+    /// Drawn dashed (a reference level rather than a measured curve).
+    pub dashed: bool,
+}
+
+impl Series {
+    pub fn new(name: impl Into<String>, color: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series { name: name.into(), color: color.into(), points, dashed: false }
+    }
+}
+
+/// A chart: title, axis labels, log x axis or not, its lines.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub series: Vec<Series>,
+}
+
+/// Colours for lines in order (a colour-blind-friendly palette).
+pub const PALETTE: [&str; 8] =
+    ["#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#f0e442", "#000000"];
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+fn tick(v: f64) -> String {
+    if v.abs() >= 1e4 && v == v.trunc() {
+        let e = v.abs().log10().floor();
+        let m = v / 10f64.powf(e);
+        if (m - m.round()).abs() < 1e-9 { format!("{}e{}", m.round(), e) } else { format!("{v:.0}") }
+    } else if v == v.trunc() {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+impl Chart {
+    /// The chart as a standalone SVG document.
+    pub fn svg(&self) -> String {
+        let (w, h) = (760.0, 420.0);
+        let (left, right, top, bottom) = (60.0, 220.0, 35.0, 45.0);
+        let fx = |x: f64| if self.log_x { x.log10() } else { x };
+        let keep = |&(x, y): &(f64, f64)| y.is_finite() && x.is_finite() && (!self.log_x || x > 0.0);
+        let pts: Vec<(f64, f64)> =
+            self.series.iter().flat_map(|s| s.points.iter().copied().filter(keep)).collect();
+        let range = |vals: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = vals.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+            if lo > hi {
+                (0.0, 1.0)
+            } else if hi - lo < 1e-9 {
+                (lo, lo + 1.0)
+            } else {
+                (lo, hi)
+            }
+        };
+        let (x0, x1) = range(&mut pts.iter().map(|p| fx(p.0)));
+        let (y0, y1) = range(&mut pts.iter().map(|p| p.1));
+        let px = |x: f64| left + (fx(x) - x0) / (x1 - x0) * (w - left - right);
+        let py = |y: f64| h - bottom - (y - y0) / (y1 - y0) * (h - top - bottom);
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#
+        );
+        let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
+        let _ = writeln!(s, r##"<text x="{left}" y="20" font-size="14">{}</text>"##, esc(&self.title));
+        let (xr, yb) = (w - right, h - bottom);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{yb}" x2="{xr}" y2="{yb}" stroke="#333"/><line x1="{left}" y1="{top}" x2="{left}" y2="{yb}" stroke="#333"/>"##
+        );
+        for k in 0..=4 {
+            let v = y0 + (y1 - y0) * k as f64 / 4.0;
+            let _ = writeln!(
+                s,
+                r##"<line x1="{left}" y1="{y:.1}" x2="{xr}" y2="{y:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+                left - 4.0,
+                py(v) + 4.0,
+                tick(v),
+                y = py(v)
+            );
+        }
+        let xticks: Vec<f64> = if self.log_x {
+            (x0.floor() as i32..=x1.ceil() as i32)
+                .map(|e| 10f64.powi(e))
+                .filter(|x| fx(*x) >= x0 - 1e-9)
+                .collect()
+        } else {
+            (0..=4).map(|k| x0 + (x1 - x0) * k as f64 / 4.0).collect()
+        };
+        for x in xticks.into_iter().filter(|x| fx(*x) <= x1 + 1e-9) {
+            let _ = writeln!(
+                s,
+                r##"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+                px(x),
+                yb + 16.0,
+                tick(x)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            (left + xr) / 2.0,
+            h - 10.0,
+            esc(&self.x_label)
+        );
+        let _ = writeln!(
+            s,
+            r##"<text transform="translate(14,{:.1}) rotate(-90)" text-anchor="middle">{}</text>"##,
+            (top + yb) / 2.0,
+            esc(&self.y_label)
+        );
+        for (k, line) in self.series.iter().enumerate() {
+            let p: Vec<String> = line
+                .points
+                .iter()
+                .filter(|p| keep(p))
+                .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+                .collect();
+            let dash = if line.dashed { r#" stroke-dasharray="6 4""# } else { "" };
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"{dash}/>"#,
+                p.join(" "),
+                c = line.color
+            );
+            let ly = top + 10.0 + 16.0 * k as f64;
+            let _ = writeln!(
+                s,
+                r#"<line x1="{:.1}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{c}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
+                xr + 12.0,
+                xr + 32.0,
+                xr + 37.0,
+                ly + 4.0,
+                esc(&line.name),
+                c = line.color
+            );
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_axis_drops_non_positive_x_and_escapes_text() {
+        let chart = Chart {
+            title: "a < b & c".into(),
+            x_label: "updates".into(),
+            y_label: "reward".into(),
+            log_x: true,
+            series: vec![Series::new(
+                "s",
+                "#000",
+                vec![(0.0, 1.0), (10.0, 2.0), (1000.0, f64::NAN), (1e4, 3.0)],
+            )],
+        };
+        let svg = chart.svg();
+        assert!(svg.contains("a &lt; b &amp; c"));
+        let line = svg.lines().find(|l| l.starts_with("<polyline")).unwrap();
+        assert_eq!(line.matches(',').count(), 2, "two finite points with x > 0: {line}");
+        assert!(svg.contains(">1e4<") && svg.contains(">10<"), "decade ticks");
+    }
+}

@@ -1,0 +1,110 @@
+//! `fzb report RUN_DIR...`: compares finished `fzb learn` runs — a Markdown table per method and
+//! level (best-of-run test reward, updates to a first effective policy, stability) and, with
+//! `--svg`, their mean validation curves on a log axis.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use fzb::rl::Point;
+use fzb::rl::report::{self, EFFECTIVE, Record};
+
+use super::fail;
+
+#[derive(clap::Args)]
+pub struct ReportArgs {
+    /// Run directories written by `fzb learn` (each with summary.json and curve.csv).
+    #[arg(required = true)]
+    dirs: Vec<String>,
+    /// Validation reward from which a policy counts as effective.
+    #[arg(long, default_value_t = EFFECTIVE)]
+    threshold: f64,
+    /// Write the mean validation curves here as SVG.
+    #[arg(long)]
+    svg: Option<String>,
+    /// The chart's title.
+    #[arg(long, default_value = "learning curves")]
+    title: String,
+    /// A dashed reference line on the chart, `LABEL=VALUE` (e.g. a hand-written hierarchy's score).
+    #[arg(long)]
+    reference: Option<String>,
+}
+
+pub fn run(args: &ReportArgs) -> ExitCode {
+    match report(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
+
+fn read(dir: &Path, name: &str) -> Result<String, String> {
+    let p = dir.join(name);
+    std::fs::read_to_string(&p)
+        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
+}
+
+fn record(dir: &str) -> Result<Record, String> {
+    let d = Path::new(dir);
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(d, "summary.json")?).map_err(|e| format!("`{dir}/summary.json`: {e}"))?;
+    let field = |k: &str| summary.get(k).ok_or_else(|| format!("`{dir}/summary.json` has no `{k}`"));
+    let number =
+        |k: &str| field(k)?.as_f64().ok_or_else(|| format!("`{dir}/summary.json`: `{k}` is not a number"));
+    let method = field("method")?.as_str().unwrap_or("?").to_string();
+    let group = if method == "composite" {
+        format!("{method} {}", field("level")?.as_str().unwrap_or("?"))
+    } else {
+        method
+    };
+    let mut curve = Vec::new();
+    for (n, line) in read(d, "curve.csv")?.lines().enumerate().skip(1) {
+        let bad = || format!("`{dir}/curve.csv` line {}: expected updates,episodes,train,validation", n + 1);
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 4 {
+            return Err(bad());
+        }
+        curve.push(Point {
+            updates: f[0].parse().map_err(|_| bad())?,
+            episodes: f[1].parse().map_err(|_| bad())?,
+            train: f[2].parse().map_err(|_| bad())?,
+            validation: f[3].parse().map_err(|_| bad())?,
+        });
+    }
+    Ok(Record {
+        group,
+        validation: number("validation")?,
+        test: number("test")?,
+        seconds: number("seconds")?,
+        curve,
+    })
+}
+
+fn report(args: &ReportArgs) -> Result<(), String> {
+    let mut runs = Vec::new();
+    let mut errors = Vec::new();
+    for d in &args.dirs {
+        match record(d) {
+            Ok(r) => runs.push(r),
+            Err(e) => errors.push(e),
+        }
+    }
+    for e in &errors {
+        eprintln!("warning: skipped: {e}");
+    }
+    if runs.is_empty() {
+        return Err("no finished runs to report".into());
+    }
+    print!("{}", report::markdown(&report::stats(&runs, args.threshold), args.threshold));
+    if let Some(path) = &args.svg {
+        let reference = match &args.reference {
+            Some(r) => {
+                let (label, v) = r.rsplit_once('=').ok_or("--reference takes LABEL=VALUE")?;
+                Some((label, v.parse::<f64>().map_err(|_| format!("--reference: `{v}` is not a number"))?))
+            }
+            None => None,
+        };
+        std::fs::write(path, report::chart(&runs, &args.title, reference))
+            .map_err(|e| format!("cannot write `{path}`: {e}"))?;
+        eprintln!("wrote {path}");
+    }
+    Ok(())
+}

@@ -1,0 +1,117 @@
+//! `fzb learn`, `fzb score RUN_DIR` and `fzb report` as a user runs them: a short run writes its
+//! files, its best-of-run policy scores in `fzb score` exactly as the run reported, and the
+//! report summarises it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn fzb<I, S>(args: I) -> Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let o = Command::new(env!("CARGO_BIN_EXE_fzb"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the fzb binary runs");
+    assert_ne!(o.status.code(), Some(101), "fzb panicked:\n{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn ok(o: &Output) -> String {
+    assert!(o.status.success(), "fzb failed:\n{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fzb-rl-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn learn(method: &str, updates: &str, out: &Path) {
+    ok(&fzb([
+        "learn",
+        "examples/ca_gs.fzb",
+        "--behavior",
+        "ca_gs",
+        "--level",
+        "small",
+        "--task",
+        "ca-gs-2d",
+        "--method",
+        method,
+        "--updates",
+        updates,
+        "--every",
+        "1000",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+}
+
+fn summary(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+fn score_json(target: &str) -> Value {
+    let out =
+        ok(&fzb(["score", target, "--task", "ca-gs-2d", "--fold", "0", "--set", "test", "--format", "json"]));
+    serde_json::from_str(&out).unwrap()
+}
+
+#[test]
+fn a_composite_run_scores_as_reported_and_is_reported() {
+    let dir = temp("composite");
+    learn("composite", "3000", &dir);
+    for f in [
+        "curve.csv",
+        "curve.svg",
+        "best-networks.json",
+        "best-policy.csv",
+        "best-ca_gs.fzb",
+        "checkpoint.json",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} written");
+    }
+    let s = summary(&dir);
+    let scored = score_json(dir.to_str().unwrap());
+    let (mean, test) = (scored["mean"].as_f64().unwrap(), s["test"].as_f64().unwrap());
+    assert_eq!(mean.to_bits(), test.to_bits(), "fzb score RUN_DIR {mean} = the run's test reward {test}");
+    assert_eq!(scored["environments"].as_array().unwrap().len(), 4);
+    // The exported rules run too (as fuzzy rules they approximate the crisp table).
+    let fuzzy = score_json(dir.join("best-ca_gs.fzb").to_str().unwrap());
+    assert!(fuzzy["mean"].as_f64().unwrap().is_finite());
+
+    let report = ok(&fzb(["report", dir.to_str().unwrap(), "--svg", dir.join("r.svg").to_str().unwrap()]));
+    assert!(report.contains("| composite small | 1 | 3,000 |"), "{report}");
+    assert!(std::fs::read_to_string(dir.join("r.svg")).unwrap().contains("composite small (1 runs)"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_monolithic_run_scores_as_reported() {
+    let dir = temp("monolithic");
+    learn("monolithic", "2000", &dir);
+    let scored = score_json(dir.to_str().unwrap());
+    assert_eq!(scored["mean"].as_f64().unwrap().to_bits(), summary(&dir)["test"].as_f64().unwrap().to_bits());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn score_and_report_explain_a_directory_that_is_not_a_run() {
+    let dir = temp("empty");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    for o in [fzb(["score", d, "--task", "ca-gs-2d"]), fzb(["report", d])] {
+        assert_eq!(o.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(err.contains("summary.json"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
