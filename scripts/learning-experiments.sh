@@ -1,23 +1,26 @@
 #!/usr/bin/env bash
 # The runs behind docs/learning.md: CA-GS 2-D with composite RL (levels full and small),
-# monolithic and modular RL, on folds 0-4. Composite: seeds 1 and 2, 200,000 updates, a snapshot
-# every 1,000; monolithic and modular: seed 1, 10,000,000 updates, a snapshot every 100,000.
+# monolithic and modular RL, on all ten folds. Composite: seeds 1-4 (40 runs per level, as the
+# seed's experiments), 200,000 updates, a snapshot every 100; monolithic and modular: seed 1
+# (10 runs each), 10,000,000 updates, a snapshot every 100,000.
 # Runs go to runs/learning/ (two at a time); `fzb report runs/learning/*` summarises them.
 # A killed script resumes where it stopped: finished runs are skipped, others resume.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-FZB=target/release/fzb
+FZB=${FZB:-target/release/fzb}
 OUT=${OUT:-runs/learning}
 JOBS=${JOBS:-2}
 mkdir -p "$OUT"
 jobs=()
-for fold in 0 1 2 3 4; do
+for fold in 0 1 2 3 4 5 6 7 8 9; do
   for level in full small; do
-    for seed in 1 2; do
-      jobs+=("composite $level $fold $seed 200000 1000")
+    for seed in 1 2 3 4; do
+      jobs+=("composite $level $fold $seed 200000 100")
     done
   done
+done
+for fold in 0 1 2 3 4 5 6 7 8 9; do
   jobs+=("monolithic full $fold 1 10000000 100000")
   jobs+=("modular full $fold 1 10000000 100000")
 done

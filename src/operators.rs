@@ -39,6 +39,24 @@ keyword_enum! {
 }
 
 keyword_enum! {
+    /// Which rules of a ruleset fire: every rule (`all`, the seed's eq. 3.12–3.13), or only the
+    /// rule of highest activation (`highest`; ties: the earliest rule), fuzzylite's `Highest 1` —
+    /// which makes a complete table of product-conjoined rules behave as its crisp lookup.
+    RuleActivation {
+        All = "all",
+        Highest = "highest",
+    }
+}
+
+// `keyword_enum!` cannot mark a `#[default]` variant, so this is written out.
+#[allow(clippy::derivable_impls)]
+impl Default for RuleActivation {
+    fn default() -> Self {
+        RuleActivation::All
+    }
+}
+
+keyword_enum! {
     /// A t-norm: conjunction and implication.
     TNorm {
         Min = "min",

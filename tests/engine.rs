@@ -243,3 +243,41 @@ fn other_defuzzifiers_and_operators_run() {
         }
     }
 }
+
+/// `activation = highest` fires only the rule of highest activation (fuzzylite's `Highest 1`);
+/// on a tie, the earliest rule. The heater at 25° (cold 0.75, cool 0.25): only `cold → high`
+/// fires, so the output is the discrete centroid of `high` alone; at 30° cold and cool tie at 0.5
+/// and the first rule (`high`) wins; with every rule firing (the default) 25° blends to 7.0065.
+#[test]
+fn activation_highest_fires_only_the_strongest_rule() {
+    let path = format!("{}/examples/heater.fzb", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let highest = text.replacen(
+        "    rules {\n        if temperature is cold",
+        "    rules {\n        operators { activation = highest; }\n        if temperature is cold",
+        1,
+    );
+    assert_ne!(highest, text, "the heater's rules block was found");
+    let (s0, s1) = grid_sums(0.0, 10.0, 201, tri(5.0, 10.0, 10.0));
+    let centroid_high = s1 / s0;
+    let mut e = Engine::new(plan_of(&highest, None));
+    for t in [25.0, 30.0] {
+        e.eval(&[t]).unwrap();
+        assert!(
+            (e.outputs()[0] - centroid_high).abs() < 1e-12,
+            "{t}°: {} vs {centroid_high}",
+            e.outputs()[0]
+        );
+    }
+    let listing = fzb::plan::listing(e.plan());
+    assert!(listing.contains("activation=highest"), "the listing shows the setting");
+    let mut all = Engine::new(plan_of(&text, None));
+    all.eval(&[25.0]).unwrap();
+    assert!((all.outputs()[0] - 374.85 / 53.5).abs() < 1e-9, "the default fires every rule");
+    // An unknown value is E0501 with the allowed values.
+    let bad =
+        text.replacen("    rules {\n", "    rules {\n        operators { activation = strongest; }\n", 1);
+    let checked = fzb::check_source("bad.fzb", &bad);
+    let d = checked.diagnostics.iter().find(|d| d.code.as_str() == "E0501").expect("E0501");
+    assert!(d.help.as_deref().unwrap_or("").contains("all, highest"), "{:?}", d.help);
+}

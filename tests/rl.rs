@@ -1,6 +1,7 @@
 //! Reinforcement learning end to end: Sarsa(λ) learns a small known task (a corridor) to its
-//! optimal return; composite RL on CA-GS runs, is a function of its seed, and a run resumed from a
-//! checkpoint ends exactly where an uninterrupted one does.
+//! optimal return; composite RL on CA-GS runs, is a function of its seed, a run resumed from a
+//! checkpoint ends exactly where an uninterrupted one does, and the exported `.fzb` rules act as
+//! the crisp policy.
 
 use std::sync::Arc;
 
@@ -105,7 +106,7 @@ fn a_resumed_run_equals_an_uninterrupted_one() {
 }
 
 #[test]
-fn monolithic_and_modular_runs_learn_and_export() {
+fn monolithic_and_modular_runs_score_and_export() {
     for method in [Method::Monolithic, Method::Modular] {
         let p = problem(method, "");
         let (train, validation, test) = (envs(Subset::Train), envs(Subset::Validation), envs(Subset::Test));
@@ -115,5 +116,69 @@ fn monolithic_and_modular_runs_learn_and_export() {
         let rows = rl::export::table(&p, &out.best).unwrap();
         assert_eq!(rows.len(), 7 * 5 * 7 * 5, "collision and goal direction × time terms");
         assert!(rl::export::csv(&p, &rows).starts_with("time_to_collision,"));
+    }
+}
+
+/// A crisp table as composite RL's policy acts on it: each state variable's term of highest
+/// membership picks the row, whose action's DOA terms' centroids go to the children.
+struct Table {
+    problem: Arc<Problem>,
+    rows: Vec<rl::export::Row>,
+}
+
+impl fzb::engine::Policy for Table {
+    fn act(&mut self, state: &fzb::engine::State<'_>, out: &mut [f64]) {
+        let p = &self.problem;
+        let idx: Vec<usize> =
+            p.modules[0].state.iter().map(|v| v.term_of(state.values()[v.var as usize])).collect();
+        let row = self.rows.iter().find(|r| r.state == idx).expect("the table is complete");
+        for (k, (t, term)) in p.targets.iter().zip(&p.actions[row.action]).enumerate() {
+            out[k] = t.values[*term as usize];
+        }
+    }
+}
+
+/// A table with varied actions (every action somewhere, neighbouring states differing), as
+/// `.fzb` rules (`activation = highest`, product conjunction), must give the motor outputs the
+/// crisp table gives, at random sensor readings, up to rounding (the DOA is a centroid computed
+/// two ways).
+#[test]
+fn the_exported_rules_act_as_the_crisp_policy() {
+    let text = std::fs::read_to_string("examples/ca_gs.fzb").unwrap();
+    let files = MemoryFiles::default().with("ca_gs.fzb", text);
+    let task = Task::parse("ca-gs-2d").unwrap();
+    for level in ["small", "full"] {
+        let p = problem(Method::Composite, level);
+        let learners = rl::run::fresh_learners(&p, &Params::default(), 11);
+        let mut rows = rl::export::table(&p, &learners).unwrap();
+        for (i, r) in rows.iter_mut().enumerate() {
+            r.action = (i * 7 + 3) % p.actions.len();
+        }
+        let rules = rl::export::rules(&p, &rows);
+        let ge = fzb::ge::Problem::new("ca_gs.fzb", &files, None, "ca_gs", level, task, None).unwrap();
+        let exported = ge.plan(&ge.splice(&rules).unwrap()).unwrap();
+        let mut crisp = fzb::engine::Engine::new(p.plan.clone());
+        crisp.attach("ca_gs", Box::new(Table { problem: p.clone(), rows: rows.clone() })).unwrap();
+        let mut fuzzy = fzb::engine::Engine::new(exported.clone());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut worst = 0.0f64;
+        for _ in 0..2_000 {
+            let mut reading = std::collections::BTreeMap::new();
+            for &v in &p.plan.inputs {
+                let var = p.plan.var(v);
+                reading.insert(var.name.clone(), rand::RngExt::random_range(&mut rng, var.min..=var.max));
+            }
+            let inputs = |plan: &fzb::plan::Plan| -> Vec<f64> {
+                plan.inputs.iter().map(|v| reading[&plan.var(*v).name]).collect()
+            };
+            crisp.eval(&inputs(&p.plan)).unwrap();
+            fuzzy.eval(&inputs(&exported)).unwrap();
+            for (k, &o) in p.plan.outputs.iter().enumerate() {
+                let name = &p.plan.var(o).name;
+                let j = exported.outputs.iter().position(|x| &exported.var(*x).name == name).unwrap();
+                worst = worst.max((crisp.outputs()[k] - fuzzy.outputs()[j]).abs());
+            }
+        }
+        assert!(worst < 1e-9, "level {level}: exported rules differ from the crisp policy by {worst}");
     }
 }

@@ -19,7 +19,7 @@ use model::*;
 
 use crate::diagnostic::{Code, Diagnostic, Diagnostics};
 use crate::math::{Leaf, MathExpr, MathFn};
-use crate::operators::{Defuzzifier, Modulation, SNorm, TNorm};
+use crate::operators::{Defuzzifier, Modulation, RuleActivation, SNorm, TNorm};
 use crate::source::{SourceMap, Span};
 use crate::syntax::ast;
 use model::DEFAULT_RESOLUTION;
@@ -757,8 +757,15 @@ impl<'d> Checker<'d> {
     fn operators(&mut self, ops: &ast::Operators) -> OperatorSettings {
         let mut out = OperatorSettings::default();
         let mut seen: HashMap<&str, Span> = HashMap::new();
-        const SETTINGS: &[&str] =
-            &["conjunction", "disjunction", "implication", "aggregation", "defuzzifier", "resolution"];
+        const SETTINGS: &[&str] = &[
+            "conjunction",
+            "disjunction",
+            "implication",
+            "aggregation",
+            "defuzzifier",
+            "resolution",
+            "activation",
+        ];
         for s in &ops.settings {
             let name = s.name.name.as_str();
             if !SETTINGS.contains(&name) {
@@ -820,6 +827,9 @@ impl<'d> Checker<'d> {
                 "implication" => pick(word, TNorm::ALL, TNorm::keyword).map(|t| out.implication = Some(t)),
                 "disjunction" => pick(word, SNorm::ALL, SNorm::keyword).map(|t| out.disjunction = Some(t)),
                 "aggregation" => pick(word, SNorm::ALL, SNorm::keyword).map(|t| out.aggregation = Some(t)),
+                "activation" => {
+                    pick(word, RuleActivation::ALL, RuleActivation::keyword).map(|t| out.activation = Some(t))
+                }
                 _ => pick(word, Defuzzifier::ALL, Defuzzifier::keyword).map(|t| out.defuzzifier = Some(t)),
             };
             if let Err(allowed) = result {

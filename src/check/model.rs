@@ -9,7 +9,7 @@
 
 use crate::math::MathExpr;
 pub use crate::membership::Shape;
-use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
+use crate::operators::{Defuzzifier, Hedge, Modulation, RuleActivation, SNorm, TNorm};
 use crate::source::Span;
 pub use crate::syntax::ast::{Attribute, LintLevel};
 
@@ -119,6 +119,7 @@ pub struct OperatorSettings {
     pub aggregation: Option<SNorm>,
     pub defuzzifier: Option<Defuzzifier>,
     pub resolution: Option<u32>,
+    pub activation: Option<RuleActivation>,
 }
 
 /// Sample points per output universe when no `resolution` is set.
@@ -133,6 +134,7 @@ impl OperatorSettings {
         aggregation: Some(SNorm::Max),
         defuzzifier: Some(Defuzzifier::CenterOfSums),
         resolution: Some(DEFAULT_RESOLUTION),
+        activation: Some(RuleActivation::All),
     };
 
     /// `self` where set, `outer` elsewhere.
@@ -144,6 +146,7 @@ impl OperatorSettings {
             aggregation: self.aggregation.or(outer.aggregation),
             defuzzifier: self.defuzzifier.or(outer.defuzzifier),
             resolution: self.resolution.or(outer.resolution),
+            activation: self.activation.or(outer.activation),
         }
     }
 }

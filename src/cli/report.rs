@@ -71,6 +71,8 @@ fn record(dir: &str) -> Result<Record, String> {
     }
     Ok(Record {
         group,
+        fold: number("fold")? as u64,
+        seed: number("seed")? as u64,
         validation: number("validation")?,
         test: number("test")?,
         seconds: number("seconds")?,
@@ -94,6 +96,9 @@ fn report(args: &ReportArgs) -> Result<(), String> {
         return Err("no finished runs to report".into());
     }
     print!("{}", report::markdown(&report::stats(&runs, args.threshold), args.threshold));
+    if runs.iter().any(|r| r.group != runs[0].group) {
+        print!("\n{}", report::comparisons(&runs));
+    }
     if let Some(path) = &args.svg {
         let reference = match &args.reference {
             Some(r) => {

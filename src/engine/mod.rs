@@ -13,7 +13,7 @@ mod flat;
 mod sets;
 
 use crate::math::Leaf;
-use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
+use crate::operators::{Defuzzifier, Hedge, Modulation, RuleActivation, SNorm, TNorm};
 use crate::plan::{BehaviorKind, Grid, Op, Plan, Purpose, Role, Step, Target};
 pub use sets::Active;
 
@@ -538,20 +538,40 @@ impl Engine {
         if let Some(t) = &mut self.trace {
             t.activations[r as usize] = vec![0.0; rs.rules.len()];
         }
-        let guarded = fast.groups.iter().filter(|(g, _)| self.mu[*g as usize] > 0.0).flat_map(|(_, ks)| ks);
-        for &k in guarded.chain(&fast.always) {
-            let rule = &fast.rules[k as usize];
-            let k = k as usize;
-            let mu = &self.mu;
+        let activation = |k: usize, mu: &[f64], stack: &mut Vec<f64>| {
+            let rule = &fast.rules[k];
             let value = match rule.fast {
                 Fast::One(t) => mu[t as usize],
                 Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
                 Fast::Or2(a, b) => ops.disjunction.apply(mu[a as usize], mu[b as usize]),
                 Fast::Program => {
-                    eval_program(&rs.rules[k].program, mu, &mut self.stack, ops.conjunction, ops.disjunction)
+                    eval_program(&rs.rules[k].program, mu, stack, ops.conjunction, ops.disjunction)
                 }
             };
-            let a = rule.weight * value;
+            rule.weight * value
+        };
+        // `activation = highest`: only the rule of highest activation above 0 fires (ties: the
+        // earliest rule), found first.
+        let only = if ops.activation == RuleActivation::Highest {
+            let mut best: Option<(f64, usize)> = None;
+            for k in 0..fast.rules.len() {
+                let a = activation(k, &self.mu, &mut self.stack);
+                if a > 0.0 && best.is_none_or(|(b, _)| a > b) {
+                    best = Some((a, k));
+                }
+            }
+            Some(best.map(|(_, k)| k))
+        } else {
+            None
+        };
+        let guarded = fast.groups.iter().filter(|(g, _)| self.mu[*g as usize] > 0.0).flat_map(|(_, ks)| ks);
+        for &k in guarded.chain(&fast.always) {
+            let rule = &fast.rules[k as usize];
+            let k = k as usize;
+            if only.is_some_and(|o| o != Some(k)) {
+                continue;
+            }
+            let a = activation(k, &self.mu, &mut self.stack);
             if let Some(t) = &mut self.trace {
                 t.activations[r as usize][k] = a;
             }

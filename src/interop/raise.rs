@@ -247,7 +247,10 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
         conjunction: Some(rs.operators.conjunction),
         disjunction: Some(rs.operators.disjunction),
         implication: Some(rs.operators.implication),
-        activation: Activation::General,
+        activation: match rs.operators.activation {
+            crate::operators::RuleActivation::All => Activation::General,
+            crate::operators::RuleActivation::Highest => Activation::Highest { rules: 1 },
+        },
         rules,
     };
     if diags.iter().any(|d| d.severity == crate::diagnostic::Severity::Error) {

@@ -373,6 +373,7 @@ impl Compiler<'_> {
                 disjunction: settings.disjunction.unwrap_or(SNorm::Max),
                 implication: settings.implication.unwrap_or(TNorm::Product),
                 aggregation: settings.aggregation.unwrap_or(SNorm::Max),
+                activation: settings.activation.unwrap_or_default(),
             },
             slot_vars,
             rules,

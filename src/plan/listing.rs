@@ -173,7 +173,7 @@ pub fn listing(plan: &Plan) -> String {
         let o = rs.operators;
         let _ = writeln!(
             w,
-            "  r{i} {} of {}: and={} or={} implication={} aggregation={} stack={}",
+            "  r{i} {} of {}: and={} or={} implication={} aggregation={}{} stack={}",
             format!("{:?}", rs.purpose).to_lowercase(),
             plan.behaviors[rs.behavior as usize].name,
             o.conjunction.keyword(),
@@ -181,6 +181,12 @@ pub fn listing(plan: &Plan) -> String {
             o.implication.keyword(),
             // A flat engine aggregates per output (its section below).
             if plan.flat.is_some() { "per-output" } else { o.aggregation.keyword() },
+            // Shown only when not the default, so listings of earlier plans read the same.
+            if o.activation == crate::operators::RuleActivation::All {
+                String::new()
+            } else {
+                format!(" activation={}", o.activation.keyword())
+            },
             rs.stack_depth
         );
         for (k, r) in rs.rules.iter().enumerate() {

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::MathExpr;
 use crate::membership::Shape;
-use crate::operators::{Defuzzifier, Hedge, Modulation, SNorm, TNorm};
+use crate::operators::{Defuzzifier, Hedge, Modulation, RuleActivation, SNorm, TNorm};
 
 /// Bumped whenever the meaning or shape of a plan changes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -207,6 +207,9 @@ pub struct Operators {
     pub disjunction: SNorm,
     pub implication: TNorm,
     pub aggregation: SNorm,
+    /// Which rules fire (absent in plans written before it existed: all).
+    #[serde(default)]
+    pub activation: RuleActivation,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,11 +1,16 @@
 //! A learned policy made readable: the greedy action in every discrete state, as the crisp tables
 //! of seed appendix D, and (composite RL) as `.fzb` rules — one rule per state, `if` the level's
-//! variables are the state's terms `then` the children get the chosen DOA terms — that can replace
+//! variables are the state's terms `then` the children get the chosen DOA terms — that replace
 //! the composite's level ruleset and run in `fzb score`.
 //!
 //! A discrete state is one term per state variable (the [`Encoding::Terms`] view); with the other
-//! encodings the state is the terms' peak points. As rules the policy becomes fuzzy again: where
-//! terms overlap, neighbouring rows blend, so the `.fzb` behavior approximates the crisp policy.
+//! encodings the state is the terms' peak points. The rules keep the table crisp with the
+//! ruleset's operators: `activation = highest` fires only the rule of highest activation, and under
+//! the `product` conjunction that is the rule of each variable's highest-membership term (the
+//! product of the maxima is the largest product; ties go to the earliest rule, i.e. the first
+//! term, as [`StateVar::term_of`] breaks them); the one firing rule's Larsen-scaled term
+//! defuzzifies by `center_of_sums` (exact from the term's moments) to its centroid, the DOA the learner wrote. So the `.fzb`
+//! behavior is the crisp policy (tests/rl_cli.rs compares their scores).
 
 use super::problem::{Encoding, Problem, StateVar};
 use super::sarsa::Learner;
@@ -129,7 +134,10 @@ pub fn csv(problem: &Problem, rows: &[Row]) -> String {
 /// The table as `.fzb` rule text for the composite's level (composite RL).
 pub fn rules(problem: &Problem, rows: &[Row]) -> String {
     let vars = joint_vars(problem);
-    let mut s = String::new();
+    // The operators that make the table crisp (module doc).
+    let mut s = String::from(
+        "operators {\n    conjunction = product;\n    implication = product;\n    defuzzifier = center_of_sums;\n    activation = highest;\n}\n",
+    );
     for r in rows {
         let ante: Vec<String> =
             vars.iter().zip(&r.state).map(|(v, k)| format!("{} is {}", v.name, v.terms[*k].name)).collect();

@@ -10,6 +10,7 @@
 //! - `run.rs` — training, snapshots, validation curve, best of run, checkpoints.
 //! - `export.rs` — a learned policy as a crisp table (seed appendix D) and as `.fzb` rules.
 //! - `report.rs` — several runs compared: table C.1's numbers and mean learning curves.
+//! - `stats.rs` — the paired Student's t-test of appendix C.
 //!
 //! No I/O: environments and checkpoints come in and go out as values (the CLI reads and writes).
 
@@ -20,6 +21,7 @@ pub mod problem;
 pub mod report;
 pub mod run;
 pub mod sarsa;
+pub mod stats;
 
 pub use problem::{Encoding, Method, Options, Problem};
 pub use run::{Checkpoint, Config, Outcome, Point, evaluate, run};

@@ -3,6 +3,10 @@
 //! standard deviation), how many updates until a first effective policy, whether the runs stay
 //! effective, and the mean validation curve on a log axis.
 //!
+//! Groups are compared as the seed's table C.1 does: a paired Student's t-test of best-of-run test
+//! rewards over the runs both groups have (same fold and seed), Bonferroni-adjusted by the number
+//! of comparisons.
+//!
 //! "Effective" is a validation reward of at least a threshold (`fzb report --threshold`, default
 //! [`EFFECTIVE`]): on CA-GS every validation episode must then reach the goal, since one timeout
 //! or collision among four episodes pulls the mean below ~110.
@@ -10,6 +14,7 @@
 use std::collections::BTreeMap;
 
 use super::Point;
+use super::stats::paired_t;
 use crate::chart::{Chart, PALETTE, Series};
 
 /// The default threshold of an effective policy (module doc).
@@ -20,6 +25,9 @@ pub const EFFECTIVE: f64 = 140.0;
 pub struct Record {
     /// The group: method and, for composite RL, level (`composite full`).
     pub group: String,
+    /// The run's fold and seed: runs of two groups with the same pair are compared (paired t).
+    pub fold: u64,
+    pub seed: u64,
     pub validation: f64,
     pub test: f64,
     pub seconds: f64,
@@ -135,6 +143,40 @@ pub fn markdown(stats: &[Stats], threshold: f64) -> String {
     s
 }
 
+/// Table C.1: every pair of groups, their mean best-of-run test rewards over the runs they share
+/// (same fold and seed), and the paired t-test's p-value times the number of comparisons
+/// (Bonferroni), capped at 1.
+pub fn comparisons(runs: &[Record]) -> String {
+    let g: Vec<(&str, Vec<&Record>)> = groups(runs).into_iter().collect();
+    let m = g.len() * g.len().saturating_sub(1) / 2;
+    let mut s = String::from(
+        "| method | best-of-run test | vs. | best-of-run test | paired runs | p (paired t, Bonferroni) |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
+    for (i, (a, ra)) in g.iter().enumerate() {
+        for (b, rb) in &g[i + 1..] {
+            let (mut xa, mut xb) = (Vec::new(), Vec::new());
+            for r in ra {
+                if let Some(o) = rb.iter().find(|o| (o.fold, o.seed) == (r.fold, r.seed)) {
+                    xa.push(r.test);
+                    xb.push(o.test);
+                }
+            }
+            let (ma, mb) = (mean_sd(&xa), mean_sd(&xb));
+            let p =
+                paired_t(&xa, &xb).map_or("—".to_string(), |p| format!("{:.2}", (p * m as f64).min(1.0)));
+            s.push_str(&format!(
+                "| {a} | {:.1} ± {:.1} | {b} | {:.1} ± {:.1} | {} | {p} |\n",
+                ma.0,
+                ma.1,
+                mb.0,
+                mb.1,
+                xa.len()
+            ));
+        }
+    }
+    s
+}
+
 /// Mean validation curve per group (at the update counts every run of the group saved), on a
 /// log axis, with a dashed line at `reference` (e.g. the hand-written hierarchy's validation).
 pub fn chart(runs: &[Record], title: &str, reference: Option<(&str, f64)>) -> String {
@@ -189,6 +231,8 @@ mod tests {
     fn groups_are_summarised_as_table_c1_reports_them() {
         let run = |g: &str, test: f64, curve: Vec<Point>| Record {
             group: g.into(),
+            fold: 0,
+            seed: test as u64,
             validation: test,
             test,
             seconds: 1.0,
@@ -211,6 +255,36 @@ mod tests {
         assert!(md.contains("| a | 2 | 40 | 145.0 ± 7.1 |"), "{md}");
         assert!(md.contains("never (0/1 runs)"));
         let svg = chart(&runs, "t", Some(("hand-written", 149.0)));
+        // Runs pair by (fold, seed): group b shares no run with a.
+        let c = comparisons(&runs);
+        assert!(c.contains("| a | NaN ± NaN | b | NaN ± NaN | 0 | — |"), "{c}");
         assert!(svg.contains("a (2 runs)") && svg.contains("stroke-dasharray"));
+    }
+
+    #[test]
+    fn comparisons_pair_runs_by_fold_and_seed() {
+        let run = |g: &str, fold, seed, test| Record {
+            group: g.into(),
+            fold,
+            seed,
+            validation: test,
+            test,
+            seconds: 0.0,
+            curve: vec![point(1, test)],
+        };
+        let runs = vec![
+            run("x", 0, 1, 2.0),
+            run("x", 1, 1, 4.0),
+            run("x", 2, 1, 6.0),
+            run("x", 3, 1, 8.0),
+            run("x", 3, 2, 100.0), // no partner in y
+            run("y", 0, 1, 1.0),
+            run("y", 1, 1, 2.0),
+            run("y", 2, 1, 3.0),
+            run("y", 3, 1, 4.0),
+        ];
+        // Differences 1, 2, 3, 4: p = 0.0305 (stats.rs), one comparison.
+        let c = comparisons(&runs);
+        assert!(c.contains("| x | 5.0 ± 2.6 | y | 2.5 ± 1.3 | 4 | 0.03 |"), "{c}");
     }
 }
