@@ -115,3 +115,59 @@ fn score_and_report_explain_a_directory_that_is_not_a_run() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A run killed after its first checkpoint and continued with `--resume` ends exactly as an
+/// uninterrupted run: same curve, same best of run, same test reward.
+#[test]
+fn a_killed_run_resumes_to_the_same_result() {
+    let args = |out: &Path| -> Vec<String> {
+        [
+            "learn",
+            "examples/ca_gs.fzb",
+            "--behavior",
+            "ca_gs",
+            "--task",
+            "ca-gs-2d",
+            "--method",
+            "monolithic",
+            "--updates",
+            "150000",
+            "--every",
+            "25000",
+            "--seed",
+            "4",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.to_str().unwrap().to_string()])
+        .collect()
+    };
+    let whole = temp("whole");
+    ok(&fzb(args(&whole)));
+    let killed = temp("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fzb"))
+        .args(args(&killed))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stderr(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while !killed.join("checkpoint.json").exists() && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(killed.join("checkpoint.json").exists(), "a checkpoint was written");
+    assert!(!killed.join("summary.json").exists(), "killed before the run finished");
+    let mut resumed = args(&killed);
+    resumed.push("--resume".into());
+    ok(&fzb(resumed));
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert_eq!(read(&killed, "curve.csv"), read(&whole, "curve.csv"));
+    assert_eq!(read(&killed, "best-networks.json"), read(&whole, "best-networks.json"));
+    assert_eq!(summary(&killed)["test"], summary(&whole)["test"]);
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&killed);
+}

@@ -77,6 +77,8 @@ pub(super) struct Progress {
     first: u64,
     total: u64,
     tty: bool,
+    /// The last count shown (a final checkpoint repeats the last point: shown once).
+    last: std::cell::Cell<Option<u64>>,
 }
 
 fn clock(secs: f64) -> String {
@@ -87,11 +89,20 @@ fn clock(secs: f64) -> String {
 impl Progress {
     /// `first` units were done before this process started, of `total`.
     pub fn new(first: u64, total: u64) -> Progress {
-        Progress { started: Instant::now(), first, total: total.max(1), tty: std::io::stderr().is_terminal() }
+        Progress {
+            started: Instant::now(),
+            first,
+            total: total.max(1),
+            tty: std::io::stderr().is_terminal(),
+            last: std::cell::Cell::new(None),
+        }
     }
 
     /// Shows `done` of the total with `text` after the bar.
     pub fn show(&self, done: u64, text: &str) {
+        if self.last.replace(Some(done)) == Some(done) {
+            return;
+        }
         let frac = (done as f64 / self.total as f64).clamp(0.0, 1.0);
         let width = 24;
         let full = (frac * width as f64).round() as usize;
