@@ -271,6 +271,12 @@ fn activation_highest_fires_only_the_strongest_rule() {
     }
     let listing = fzb::plan::listing(e.plan());
     assert!(listing.contains("activation=highest"), "the listing shows the setting");
+    // Such a plan is format 3, so an fzb that would fire every rule refuses it.
+    let plan = e.plan().clone();
+    assert_eq!(plan.format_version, fzb::plan::HIGHEST_FORMAT_VERSION);
+    plan.validate().unwrap();
+    let relabelled = fzb::plan::Plan { format_version: fzb::plan::FORMAT_VERSION, ..plan };
+    assert!(relabelled.validate().unwrap_err().contains("does not match its contents"));
     let mut all = Engine::new(plan_of(&text, None));
     all.eval(&[25.0]).unwrap();
     assert!((all.outputs()[0] - 374.85 / 53.5).abs() < 1e-9, "the default fires every rule");

@@ -84,9 +84,31 @@ fn a_composite_run_scores_as_reported_and_is_reported() {
     let (mean, test) = (scored["mean"].as_f64().unwrap(), s["test"].as_f64().unwrap());
     assert_eq!(mean.to_bits(), test.to_bits(), "fzb score RUN_DIR {mean} = the run's test reward {test}");
     assert_eq!(scored["environments"].as_array().unwrap().len(), 4);
-    // The exported rules run too (as fuzzy rules they approximate the crisp table).
-    let fuzzy = score_json(dir.join("best-ca_gs.fzb").to_str().unwrap());
-    assert!(fuzzy["mean"].as_f64().unwrap().is_finite());
+    // The run's own task and fold are the defaults.
+    let own = ok(&fzb(["score", dir.to_str().unwrap(), "--set", "test", "--format", "json"]));
+    assert_eq!(serde_json::from_str::<Value>(&own).unwrap()["mean"], scored["mean"]);
+    // The exported rules act as the crisp table: the same outcome in every environment.
+    let all = |t: &str| -> Value {
+        serde_json::from_str(&ok(&fzb(["score", t, "--task", "ca-gs-2d", "--format", "json"]))).unwrap()
+    };
+    let (crisp, rules) = (all(dir.to_str().unwrap()), all(dir.join("best-ca_gs.fzb").to_str().unwrap()));
+    let outcomes = |v: &Value| -> Vec<String> {
+        v["environments"].as_array().unwrap().iter().map(|e| e["outcome"].to_string()).collect()
+    };
+    assert_eq!(outcomes(&crisp), outcomes(&rules));
+    assert!((crisp["mean"].as_f64().unwrap() - rules["mean"].as_f64().unwrap()).abs() < 0.01);
+    // Damaged networks are an error, not a panic.
+    let nets = dir.join("best-networks.json");
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&nets).unwrap()).unwrap();
+    v[0]["nets"][0]["weights"].as_array_mut().unwrap().pop();
+    std::fs::write(&nets, v.to_string()).unwrap();
+    let o = fzb(["score", dir.to_str().unwrap(), "--task", "ca-gs-2d"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("do not fit"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 
     let report = ok(&fzb(["report", dir.to_str().unwrap(), "--svg", dir.join("r.svg").to_str().unwrap()]));
     assert!(report.contains("| composite small | 1 | 3,000 |"), "{report}");

@@ -7,7 +7,7 @@ use fzb::SourceMap;
 use fzb::engine::{Engine, Trace};
 use fzb::interop::fld;
 use fzb::operators::Modulation;
-use fzb::plan::{FLAT_FORMAT_VERSION, FORMAT_VERSION, Plan};
+use fzb::plan::{Plan, READABLE_FORMATS};
 
 use super::convert::{ImportFlags, load_engine_plan, print};
 use super::{DiagnosticFlags, fail, write_out};
@@ -63,9 +63,9 @@ fn read_plan(args: &EvalArgs) -> Result<Plan, ExitCode> {
             .map_err(|e| fail(format!("cannot read `{}`: {e}", args.file)))?;
         let plan: Plan =
             serde_json::from_str(&text).map_err(|e| fail(format!("`{}` is not a plan: {e}", args.file)))?;
-        if plan.format_version != FORMAT_VERSION && plan.format_version != FLAT_FORMAT_VERSION {
+        if !READABLE_FORMATS.contains(&plan.format_version) {
             return Err(fail(format!(
-                "`{}` is plan format {}, this fzb reads formats {FORMAT_VERSION} and {FLAT_FORMAT_VERSION}; recompile it",
+                "`{}` is plan format {}, this fzb reads formats {READABLE_FORMATS:?}; recompile it",
                 args.file, plan.format_version
             )));
         }

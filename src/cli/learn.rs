@@ -205,6 +205,19 @@ fn fzb_file(args: &LearnArgs, task: Task, rules: &str) -> Result<String, String>
     Ok(text)
 }
 
+/// The task and fold a run directory's `summary.json` records (either may be absent).
+pub fn run_task_and_fold(dir: &Path) -> Result<(Option<String>, Option<usize>), String> {
+    let p = dir.join("summary.json");
+    let text = std::fs::read_to_string(&p)
+        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("`{}`: {e}", p.display()))?;
+    Ok((
+        summary.get("task").and_then(|v| v.as_str()).map(str::to_string),
+        summary.get("fold").and_then(|v| v.as_u64()).map(|f| f as usize),
+    ))
+}
+
 /// The best-of-run policy of a finished run directory, rebuilt from its `summary.json` (file,
 /// behavior, level, method, encoding) and `best-networks.json`: what `fzb score RUN_DIR` runs.
 pub fn load_policy(dir: &Path, task: Task) -> Result<(Arc<Problem>, Vec<rl::Learner>), String> {
@@ -231,14 +244,9 @@ pub fn load_policy(dir: &Path, task: Task) -> Result<(Arc<Problem>, Vec<rl::Lear
     let problem = Problem::new(&text("file")?, &Disk, &text("behavior")?, &text("level")?, task, &options)?;
     let learners: Vec<rl::Learner> = serde_json::from_str(&read("best-networks.json")?)
         .map_err(|e| format!("`{}`: {e}", dir.join("best-networks.json").display()))?;
-    let fits = learners.len() == problem.modules.len()
-        && learners
-            .iter()
-            .zip(&problem.modules)
-            .all(|(l, m)| l.inputs() == m.inputs(problem.encoding) && l.actions() == problem.actions.len());
-    if !fits {
+    if let Err(e) = rl::run::fit(&problem, &learners) {
         return Err(format!(
-            "the networks in `{}` do not fit `{}` as it is now (was the file changed since the run?)",
+            "the networks in `{}` do not fit `{}` as it is now (was the file changed since the run?): {e}",
             dir.display(),
             text("file")?
         ));

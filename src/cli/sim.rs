@@ -36,12 +36,13 @@ pub struct ScoreArgs {
     file: String,
     #[arg(long)]
     hierarchy: Option<String>,
-    /// The task, e.g. `ca-gs-2d`.
+    /// The task, e.g. `ca-gs-2d` (for a run directory: the run's task by default).
     #[arg(long)]
-    task: String,
-    /// The fold (0–9): it tests on fold K, validates on fold K+1, trains on the others.
-    #[arg(long, default_value_t = 0)]
-    fold: usize,
+    task: Option<String>,
+    /// The fold (0–9): it tests on fold K, validates on fold K+1, trains on the others (default
+    /// 0; for a run directory, the run's fold).
+    #[arg(long)]
+    fold: Option<usize>,
     /// Which environments of the fold.
     #[arg(long = "set", default_value = "all", value_parser = ["train", "validation", "test", "all"])]
     subset: String,
@@ -179,19 +180,39 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
 }
 
 pub fn score(args: &ScoreArgs) -> ExitCode {
-    let task = match task(&args.task) {
+    let run_dir = Path::new(&args.file).is_dir();
+    // A run directory's own task and fold are the defaults (its summary says them).
+    let (run_task, run_fold) = if run_dir {
+        match super::learn::run_task_and_fold(Path::new(&args.file)) {
+            Ok(x) => x,
+            Err(e) => return fail(e),
+        }
+    } else {
+        (None, None)
+    };
+    let Some(task_name) = args.task.clone().or_else(|| run_task.clone()) else {
+        return fail("--task is required: the task to score in, e.g. `--task ca-gs-2d`");
+    };
+    if let (Some(own), true) = (&run_task, run_task.as_deref() != Some(task_name.as_str())) {
+        eprintln!("warning: the run learned on `{own}`; scoring its policy on `{task_name}`");
+    }
+    let task = match task(&task_name) {
         Ok(t) => t,
         Err(c) => return c,
     };
+    let fold = args.fold.or(run_fold).unwrap_or(0);
+    if run_dir && args.hierarchy.is_some() {
+        eprintln!("warning: --hierarchy is ignored for a run directory (its summary names the hierarchy)");
+    }
     let subset = match Subset::parse(&args.subset) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    if args.fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {
-        return fail(format!("fold {} does not exist: folds are 0 to 9", args.fold));
+    if fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {
+        return fail(format!("fold {fold} does not exist: folds are 0 to 9"));
     }
     let mut envs = Vec::new();
-    for i in sim::fold_indices(args.fold, subset) {
+    for i in sim::fold_indices(fold, subset) {
         match read_env(&env_path(&args.envs, &task, i)) {
             Ok(e) => envs.push(e),
             Err(e) => {
@@ -204,7 +225,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             }
         }
     }
-    let episodes = if Path::new(&args.file).is_dir() {
+    let episodes = if run_dir {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
         let scored =
             super::learn::load_policy(Path::new(&args.file), task).and_then(|(problem, learners)| {

@@ -556,6 +556,9 @@ impl Engine {
             let mut best: Option<(f64, usize)> = None;
             for k in 0..fast.rules.len() {
                 let a = activation(k, &self.mu, &mut self.stack);
+                if let Some(t) = &mut self.trace {
+                    t.activations[r as usize][k] = a; // every rule's degree, as fuzzylite traces
+                }
                 if a > 0.0 && best.is_none_or(|(b, _)| a > b) {
                     best = Some((a, k));
                 }

@@ -208,14 +208,22 @@ pub fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (String, Ve
     // One block per output: fzb sums across primitives where fuzzylite aggregates.
     let mut owner: Vec<Option<usize>> = vec![None; e.outputs.len()];
     for (b, block) in e.blocks.iter().enumerate().filter(|(_, b)| b.enabled) {
-        if block.activation != Activation::General {
+        if !matches!(block.activation, Activation::General | Activation::Highest { rules: 1 }) {
             err(
                 &mut diags,
                 block.span,
                 format!(
-                    "activation method `{}` has no .fzb equivalent (rules always fire together)",
+                    "activation method `{}` has no .fzb equivalent (.fzb fires all rules or only the highest one)",
                     block.activation.name()
                 ),
+            );
+        }
+        if block.activation == (Activation::Highest { rules: 1 }) {
+            warn(
+                &mut diags,
+                block.span,
+                "`Highest 1` is written as `activation = highest`; where rules tie, fzb fires the earliest"
+                    .into(),
             );
         }
         for r in &block.rules {
@@ -436,6 +444,9 @@ pub fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (String, Ve
         );
         let _ = writeln!(w, "        defuzzifier = {defuzzifier};");
         let _ = writeln!(w, "        resolution = {};", first.defuzzifier.resolution.max(2));
+        if block.activation == (Activation::Highest { rules: 1 }) {
+            let _ = writeln!(w, "        activation = highest;");
+        }
         let _ = writeln!(w, "    }}");
         let _ = writeln!(w, "    rules {{");
         for r in &block.rules {

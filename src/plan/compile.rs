@@ -55,6 +55,7 @@ pub fn compile(model: &Model, sources: &SourceMap, h: &model::Hierarchy) -> Plan
         copies: Vec::new(),
     };
     c.run();
+    c.plan.format_version = c.plan.needed_format();
     c.plan
 }
 

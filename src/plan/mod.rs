@@ -34,6 +34,14 @@ pub const FORMAT_VERSION: u32 = 1;
 /// section, so that an fzb which would ignore it refuses the plan instead.
 pub const FLAT_FORMAT_VERSION: u32 = 2;
 
+/// The format of hierarchy plans where some ruleset fires only its strongest rule
+/// (`activation = highest`): format 1 plus that setting, so that an fzb which would fire every
+/// rule refuses the plan instead.
+pub const HIGHEST_FORMAT_VERSION: u32 = 3;
+
+/// Every plan format this fzb reads.
+pub const READABLE_FORMATS: [u32; 3] = [FORMAT_VERSION, FLAT_FORMAT_VERSION, HIGHEST_FORMAT_VERSION];
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     pub format_version: u32,
@@ -207,7 +215,7 @@ pub struct Operators {
     pub disjunction: SNorm,
     pub implication: TNorm,
     pub aggregation: SNorm,
-    /// Which rules fire (absent in plans written before it existed: all).
+    /// Which rules fire (absent in format-1 plans: all; `highest` makes a plan format 3).
     #[serde(default)]
     pub activation: RuleActivation,
 }
@@ -294,16 +302,29 @@ impl Plan {
         }
     }
 
+    /// The format the plan's contents need: flat, with a `highest` ruleset, or the first.
+    pub fn needed_format(&self) -> u32 {
+        if self.flat.is_some() {
+            FLAT_FORMAT_VERSION
+        } else if self.rulesets.iter().any(|r| r.operators.activation == RuleActivation::Highest) {
+            HIGHEST_FORMAT_VERSION
+        } else {
+            FORMAT_VERSION
+        }
+    }
+
     /// Checks every index and size a plan read from a file could get wrong, so the engine can
     /// trust it. Compiled plans always pass.
     pub fn validate(&self) -> Result<(), String> {
-        let expected = if self.flat.is_some() { FLAT_FORMAT_VERSION } else { FORMAT_VERSION };
-        if self.format_version != expected {
-            return Err(match self.format_version {
-                FORMAT_VERSION | FLAT_FORMAT_VERSION => {
-                    format!("the plan is corrupt: format {} without its sections", self.format_version)
-                }
-                v => format!("plan format {v} (this fzb reads {FORMAT_VERSION} and {FLAT_FORMAT_VERSION})"),
+        if self.format_version != self.needed_format() {
+            return Err(if READABLE_FORMATS.contains(&self.format_version) {
+                format!(
+                    "the plan is corrupt: format {} does not match its contents (format {})",
+                    self.format_version,
+                    self.needed_format()
+                )
+            } else {
+                format!("plan format {} (this fzb reads {READABLE_FORMATS:?})", self.format_version)
             });
         }
         let (nv, nt, nb, nr) =

@@ -347,7 +347,11 @@ pub fn decisions(
         );
         let mut agent = Agent::new(problem.clone(), brain)?;
         total += run(&mut agent, problem.task, env, left, &mut |_| {})?.reward;
-        left -= left.min(agent.brain().chosen.iter().sum());
+        let made: u64 = agent.brain().chosen.iter().sum();
+        if made == 0 {
+            return Err(format!("`{}` has no agent to decide", env.name));
+        }
+        left -= left.min(made);
     }
     Ok(total)
 }

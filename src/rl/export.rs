@@ -9,8 +9,10 @@
 //! the `product` conjunction that is the rule of each variable's highest-membership term (the
 //! product of the maxima is the largest product; ties go to the earliest rule, i.e. the first
 //! term, as [`StateVar::term_of`] breaks them); the one firing rule's Larsen-scaled term
-//! defuzzifies by `center_of_sums` (exact from the term's moments) to its centroid, the DOA the learner wrote. So the `.fzb`
-//! behavior is the crisp policy (tests/rl_cli.rs compares their scores).
+//! defuzzifies by `center_of_sums` (exact from the term's moments) to its centroid, the DOA the
+//! learner writes. So the `.fzb` behavior is the crisp policy, up to rounding of that centroid
+//! (tests/rl.rs compares motor outputs at random readings, tests/rl_cli.rs the outcomes of a
+//! run's episodes).
 
 use super::problem::{Encoding, Problem, StateVar};
 use super::sarsa::Learner;

@@ -4,8 +4,8 @@
 //! effective, and the mean validation curve on a log axis.
 //!
 //! Groups are compared as the seed's table C.1 does: a paired Student's t-test of best-of-run test
-//! rewards over the runs both groups have (same fold and seed), Bonferroni-adjusted by the number
-//! of comparisons.
+//! rewards, Bonferroni-adjusted by the number of comparisons — paired by fold (each group's runs
+//! of a fold averaged), since runs of one fold share their test environments.
 //!
 //! "Effective" is a validation reward of at least a threshold (`fzb report --threshold`, default
 //! [`EFFECTIVE`]): on CA-GS every validation episode must then reach the goal, since one timeout
@@ -25,7 +25,7 @@ pub const EFFECTIVE: f64 = 140.0;
 pub struct Record {
     /// The group: method and, for composite RL, level (`composite full`).
     pub group: String,
-    /// The run's fold and seed: runs of two groups with the same pair are compared (paired t).
+    /// The run's fold (groups are compared fold by fold) and seed.
     pub fold: u64,
     pub seed: u64,
     pub validation: f64,
@@ -45,7 +45,8 @@ pub struct Stats {
     /// that did.
     pub effective_runs: usize,
     pub effective_median: Option<u64>,
-    /// Share of the snapshots after the first effective one that are effective (all runs).
+    /// Share of the snapshots after the first effective one (not counting it) that are
+    /// effective, over all runs.
     pub stays_effective: Option<f64>,
     /// Mean validation reward of the runs' last snapshots.
     pub last: f64,
@@ -61,6 +62,15 @@ fn mean_sd(xs: &[f64]) -> (f64, f64) {
     let m = xs.iter().sum::<f64>() / n;
     let var = if xs.len() > 1 { xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
     (m, var.sqrt())
+}
+
+/// The median of sorted counts (the mean of the two middle ones for an even count).
+fn median(sorted: &[u64]) -> Option<u64> {
+    let n = sorted.len();
+    if n == 0 {
+        return None;
+    }
+    Some(if n % 2 == 1 { sorted[n / 2] } else { (sorted[n / 2 - 1] + sorted[n / 2]) / 2 })
 }
 
 fn groups(runs: &[Record]) -> BTreeMap<&str, Vec<&Record>> {
@@ -82,8 +92,8 @@ pub fn stats(runs: &[Record], threshold: f64) -> Vec<Stats> {
             for r in &rs {
                 if let Some(i) = r.curve.iter().position(|p| p.validation >= threshold) {
                     firsts.push(r.curve[i].updates);
-                    after += r.curve.len() - i;
-                    kept += r.curve[i..].iter().filter(|p| p.validation >= threshold).count();
+                    after += r.curve.len() - i - 1;
+                    kept += r.curve[i + 1..].iter().filter(|p| p.validation >= threshold).count();
                 }
             }
             firsts.sort_unstable();
@@ -93,7 +103,7 @@ pub fn stats(runs: &[Record], threshold: f64) -> Vec<Stats> {
                 test: mean_sd(&col(|r| r.test)),
                 validation: mean_sd(&col(|r| r.validation)),
                 effective_runs: firsts.len(),
-                effective_median: (!firsts.is_empty()).then(|| firsts[(firsts.len() - 1) / 2]),
+                effective_median: median(&firsts),
                 stays_effective: (after > 0).then(|| kept as f64 / after as f64),
                 last: mean_sd(&col(|r| r.curve.last().map_or(f64::NAN, |p| p.validation))).0,
                 seconds: mean_sd(&col(|r| r.seconds)).0,
@@ -143,33 +153,39 @@ pub fn markdown(stats: &[Stats], threshold: f64) -> String {
     s
 }
 
-/// Table C.1: every pair of groups, their mean best-of-run test rewards over the runs they share
-/// (same fold and seed), and the paired t-test's p-value times the number of comparisons
-/// (Bonferroni), capped at 1.
+/// Table C.1: every pair of groups, their mean best-of-run test rewards and the paired t-test's
+/// p-value times the number of comparisons (Bonferroni), capped at 1. Pairs are folds both groups
+/// ran, each group's runs of a fold averaged: the runs of one fold share their test environments,
+/// so several seeds of a fold are not independent pairs.
 pub fn comparisons(runs: &[Record]) -> String {
     let g: Vec<(&str, Vec<&Record>)> = groups(runs).into_iter().collect();
     let m = g.len() * g.len().saturating_sub(1) / 2;
+    let by_fold = |rs: &[&Record]| {
+        let mut f: BTreeMap<u64, (f64, usize)> = BTreeMap::new();
+        for r in rs {
+            let e = f.entry(r.fold).or_insert((0.0, 0));
+            e.0 += r.test;
+            e.1 += 1;
+        }
+        f.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect::<BTreeMap<u64, f64>>()
+    };
     let mut s = String::from(
-        "| method | best-of-run test | vs. | best-of-run test | paired runs | p (paired t, Bonferroni) |\n| --- | --- | --- | --- | --- | --- |\n",
+        "| method | best-of-run test (fold means) | vs. | best-of-run test (fold means) | paired folds | p (paired t, Bonferroni) |\n| --- | --- | --- | --- | --- | --- |\n",
     );
+    let cell =
+        |(m, sd): (f64, f64)| if m.is_nan() { "—".to_string() } else { format!("{m:.1} ± {sd:.1}") };
     for (i, (a, ra)) in g.iter().enumerate() {
+        let fa = by_fold(ra);
         for (b, rb) in &g[i + 1..] {
-            let (mut xa, mut xb) = (Vec::new(), Vec::new());
-            for r in ra {
-                if let Some(o) = rb.iter().find(|o| (o.fold, o.seed) == (r.fold, r.seed)) {
-                    xa.push(r.test);
-                    xb.push(o.test);
-                }
-            }
-            let (ma, mb) = (mean_sd(&xa), mean_sd(&xb));
+            let fb = by_fold(rb);
+            let (xa, xb): (Vec<f64>, Vec<f64>) =
+                fa.iter().filter_map(|(k, x)| fb.get(k).map(|y| (*x, *y))).unzip();
             let p =
                 paired_t(&xa, &xb).map_or("—".to_string(), |p| format!("{:.2}", (p * m as f64).min(1.0)));
             s.push_str(&format!(
-                "| {a} | {:.1} ± {:.1} | {b} | {:.1} ± {:.1} | {} | {p} |\n",
-                ma.0,
-                ma.1,
-                mb.0,
-                mb.1,
+                "| {a} | {} | {b} | {} | {} | {p} |\n",
+                cell(mean_sd(&xa)),
+                cell(mean_sd(&xb)),
                 xa.len()
             ));
         }
@@ -246,23 +262,26 @@ mod tests {
         let s = stats(&runs, 140.0);
         assert_eq!(s.len(), 2);
         let a = &s[0];
-        assert_eq!((a.runs, a.effective_runs, a.effective_median), (2, 2, Some(10)));
+        assert_eq!((a.runs, a.effective_runs, a.effective_median), (2, 2, Some(15)), "median of 10 and 20");
         assert!((a.test.0 - 145.0).abs() < 1e-12 && (a.test.1 - 50f64.sqrt()).abs() < 1e-12);
-        assert_eq!(a.stays_effective, Some(6.0 / 7.0), "one of seven later snapshots drops");
+        assert_eq!(a.stays_effective, Some(4.0 / 5.0), "one of the five later snapshots drops");
         assert_eq!(a.last, 147.0);
         assert_eq!((s[1].effective_runs, s[1].effective_median, s[1].stays_effective), (0, None, None));
         let md = markdown(&s, 140.0);
         assert!(md.contains("| a | 2 | 40 | 145.0 ± 7.1 |"), "{md}");
         assert!(md.contains("never (0/1 runs)"));
         let svg = chart(&runs, "t", Some(("hand-written", 149.0)));
-        // Runs pair by (fold, seed): group b shares no run with a.
+        // One shared fold (0): fold means 145 and −20, too few pairs for a test.
         let c = comparisons(&runs);
-        assert!(c.contains("| a | NaN ± NaN | b | NaN ± NaN | 0 | — |"), "{c}");
+        assert!(c.contains("| a | 145.0 ± 0.0 | b | -20.0 ± 0.0 | 1 | — |"), "{c}");
+        let apart = [runs[2].clone()].into_iter().map(|r| Record { fold: 9, ..r });
+        let c = comparisons(&runs[..2].iter().cloned().chain(apart).collect::<Vec<_>>());
+        assert!(c.contains("| a | — | b | — | 0 | — |"), "no shared fold: {c}");
         assert!(svg.contains("a (2 runs)") && svg.contains("stroke-dasharray"));
     }
 
     #[test]
-    fn comparisons_pair_runs_by_fold_and_seed() {
+    fn comparisons_pair_fold_means() {
         let run = |g: &str, fold, seed, test| Record {
             group: g.into(),
             fold,
@@ -277,7 +296,8 @@ mod tests {
             run("x", 1, 1, 4.0),
             run("x", 2, 1, 6.0),
             run("x", 3, 1, 8.0),
-            run("x", 3, 2, 100.0), // no partner in y
+            run("x", 3, 2, 8.0),   // fold 3's mean stays 8
+            run("x", 4, 1, 100.0), // no partner fold in y
             run("y", 0, 1, 1.0),
             run("y", 1, 1, 2.0),
             run("y", 2, 1, 3.0),
@@ -286,5 +306,6 @@ mod tests {
         // Differences 1, 2, 3, 4: p = 0.0305 (stats.rs), one comparison.
         let c = comparisons(&runs);
         assert!(c.contains("| x | 5.0 ± 2.6 | y | 2.5 ± 1.3 | 4 | 0.03 |"), "{c}");
+        assert!(c.contains("paired folds"));
     }
 }

@@ -93,6 +93,18 @@ pub fn fresh_learners(problem: &Problem, params: &Params, seed: u64) -> Vec<Lear
         .collect()
 }
 
+/// Checks learners read from a file fit `problem` (one per module, every network's shape):
+/// what a checkpoint or a run's saved networks must pass before they are used.
+pub fn fit(problem: &Problem, learners: &[Learner]) -> Result<(), String> {
+    if learners.len() != problem.modules.len() {
+        return Err(format!("{} learners for {} modules", learners.len(), problem.modules.len()));
+    }
+    learners
+        .iter()
+        .zip(&problem.modules)
+        .try_for_each(|(l, m)| l.validate(m.inputs(problem.encoding), problem.actions.len()))
+}
+
 fn stream(seed: u64, k: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(k);
@@ -144,11 +156,11 @@ pub fn run(
             if c.config != *config {
                 return Err("the checkpoint was written by a run with other parameters".into());
             }
-            let want: Vec<(usize, usize)> =
-                problem.modules.iter().map(|m| (m.inputs(problem.encoding), problem.actions.len())).collect();
-            let have: Vec<(usize, usize)> = c.learners.iter().map(|l| (l.inputs(), l.actions())).collect();
-            if want != have {
-                return Err("the checkpoint's networks do not fit this problem".into());
+            fit(problem, &c.learners)
+                .and_then(|()| c.best.as_ref().map_or(Ok(()), |(_, b)| fit(problem, b)))
+                .map_err(|e| format!("the checkpoint's networks do not fit this problem: {e}"))?;
+            if c.best.as_ref().is_some_and(|(i, _)| *i >= c.curve.len()) {
+                return Err("the checkpoint's best of run points past its curve".into());
             }
             c
         }

@@ -142,6 +142,33 @@ impl Learner {
         Learner { params, nets, velocity, updates: 0, moving }
     }
 
+    /// Checks a learner read from a file fits `inputs` inputs and `actions` actions and is
+    /// internally consistent (every network's shape, weight and momentum lengths), so that no
+    /// evaluation can index out of range.
+    pub fn validate(&self, inputs: usize, actions: usize) -> Result<(), String> {
+        if self.nets.len() != actions || self.velocity.len() != actions {
+            return Err(format!("{} networks for {actions} actions", self.nets.len()));
+        }
+        for (a, (n, v)) in self.nets.iter().zip(&self.velocity).enumerate() {
+            let len = Net::len_for(n.inputs, n.hidden);
+            if n.inputs != inputs || n.hidden == 0 || n.weights.len() != len || v.len() != len {
+                return Err(format!(
+                    "network {a} has {} inputs, {} hidden units and {} weights; {inputs} inputs expected",
+                    n.inputs,
+                    n.hidden,
+                    n.weights.len()
+                ));
+            }
+            if n.weights.iter().chain(v).any(|w| !w.is_finite()) {
+                return Err(format!("network {a} has a weight that is not finite"));
+            }
+        }
+        if !self.moving.is_empty() && self.moving.len() != actions {
+            return Err("the momentum flags do not match the networks".into());
+        }
+        Ok(())
+    }
+
     pub fn actions(&self) -> usize {
         self.nets.len()
     }
