@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The runs behind docs/learning.md: CA-GS 2-D with composite RL (levels full and small),
 # monolithic and modular RL, on all ten folds. Composite: seeds 1-4 (40 runs per level, as the
-# seed's experiments), 200,000 updates, a snapshot every 100; monolithic and modular: seed 1
-# (10 runs each), 10,000,000 updates, a snapshot every 100,000.
+# seed's experiments), 200,000 updates, a snapshot every 100; monolithic and modular: seeds 1
+# and 2 (MONO_SEEDS; 20 runs each), 10,000,000 updates, a snapshot every 100,000.
 # Runs go to runs/learning/ (two at a time); `fzb report runs/learning/*` summarises them.
 # A killed script resumes where it stopped: finished runs are skipped, others resume.
 set -euo pipefail
@@ -20,9 +20,11 @@ for fold in 0 1 2 3 4 5 6 7 8 9; do
     done
   done
 done
-for fold in 0 1 2 3 4 5 6 7 8 9; do
-  jobs+=("monolithic full $fold 1 10000000 100000")
-  jobs+=("modular full $fold 1 10000000 100000")
+for seed in ${MONO_SEEDS:-1 2}; do
+  for fold in 0 1 2 3 4 5 6 7 8 9; do
+    jobs+=("monolithic full $fold $seed 10000000 100000")
+    jobs+=("modular full $fold $seed 10000000 100000")
+  done
 done
 run() {
   read -r method level fold seed updates every <<<"$1"
