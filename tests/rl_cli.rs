@@ -139,7 +139,8 @@ fn score_and_report_explain_a_directory_that_is_not_a_run() {
 }
 
 /// A run killed after its first checkpoint and continued with `--resume` ends exactly as an
-/// uninterrupted run: same curve, same best of run, same test reward.
+/// uninterrupted run: same curve, same best of run, same test reward. While a run writes its
+/// directory, another run there is refused.
 #[test]
 fn a_killed_run_resumes_to_the_same_result() {
     let args = |out: &Path| -> Vec<String> {
@@ -179,8 +180,17 @@ fn a_killed_run_resumes_to_the_same_result() {
     while !killed.join("checkpoint.json").exists() && started.elapsed().as_secs() < 120 {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
+    // While it runs, a second run on the same directory is refused (their checkpoints would race).
+    let second = fzb(args(&killed));
+    assert_eq!(second.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&second.stderr).contains("another fzb"),
+        "{}",
+        String::from_utf8_lossy(&second.stderr)
+    );
     child.kill().unwrap();
     child.wait().unwrap();
+    assert!(killed.join("lock").exists(), "a killed run leaves its lock; --resume takes it over");
     assert!(killed.join("checkpoint.json").exists(), "a checkpoint was written");
     assert!(!killed.join("summary.json").exists(), "killed before the run finished");
     let mut resumed = args(&killed);
@@ -190,6 +200,7 @@ fn a_killed_run_resumes_to_the_same_result() {
     assert_eq!(read(&killed, "curve.csv"), read(&whole, "curve.csv"));
     assert_eq!(read(&killed, "best-networks.json"), read(&whole, "best-networks.json"));
     assert_eq!(summary(&killed)["test"], summary(&whole)["test"]);
+    assert!(!killed.join("lock").exists() && !whole.join("lock").exists(), "finished runs unlock");
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&killed);
 }

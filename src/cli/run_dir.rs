@@ -14,14 +14,53 @@ use serde::de::DeserializeOwned;
 pub(super) struct RunDir {
     pub dir: PathBuf,
     pub checkpoint: PathBuf,
+    /// `DIR/lock`, holding this process's id while it writes the directory (removed on drop).
+    lock: PathBuf,
+}
+
+/// Whether process `pid` is running, where the system says (`/proc`); elsewhere, unknown.
+fn alive(pid: u32) -> Option<bool> {
+    let proc = std::path::Path::new("/proc");
+    proc.is_dir().then(|| proc.join(pid.to_string()).exists())
 }
 
 impl RunDir {
-    /// Creates `dir` (and its parents) if it is missing.
+    /// Creates `dir` (and its parents) if it is missing and takes its lock, so that two runs
+    /// never write one directory (their checkpoints would race). A lock left by a killed run
+    /// (its process is gone) is taken over.
     pub fn create(dir: PathBuf) -> Result<RunDir, String> {
         std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))?;
         let checkpoint = dir.join("checkpoint.json");
-        Ok(RunDir { dir, checkpoint })
+        let lock = dir.join("lock");
+        let me = std::process::id();
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new().write(true).create_new(true).open(&lock) {
+                Ok(mut f) => {
+                    use std::io::Write;
+                    let _ = writeln!(f, "{me}");
+                    return Ok(RunDir { dir, checkpoint, lock });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let owner =
+                        std::fs::read_to_string(&lock).ok().and_then(|t| t.trim().parse::<u32>().ok());
+                    match owner.map(|p| (p, alive(p))) {
+                        Some((p, Some(true))) if p != me => {
+                            return Err(format!(
+                                "another fzb (process {p}) is writing to `{}`\nhint: wait for it, or delete `{}` if no fzb runs there",
+                                dir.display(),
+                                lock.display()
+                            ));
+                        }
+                        // Stale (its process is gone, unreadable, or unknowable): take it over.
+                        _ => {
+                            let _ = std::fs::remove_file(&lock);
+                        }
+                    }
+                }
+                Err(e) => return Err(format!("cannot lock `{}`: {e}", lock.display())),
+            }
+        }
+        Err(format!("cannot lock `{}`: another process keeps taking it", lock.display()))
     }
 
     /// The checkpoint to continue from when `resume` is set.
@@ -48,6 +87,12 @@ impl RunDir {
 
     pub fn join(&self, name: &str) -> PathBuf {
         self.dir.join(name)
+    }
+}
+
+impl Drop for RunDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.lock);
     }
 }
 
