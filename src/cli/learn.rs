@@ -9,7 +9,7 @@ use std::sync::Arc;
 use fzb::rl::{self, Checkpoint, Config, Encoding, Method, Options, Params, Problem, TraceMode};
 use fzb::sim::Task;
 
-use super::run_dir::{FoldEnvs, Progress, RunDir};
+use super::run_dir::{FoldEnvs, Progress, RunDir, Summary, read_run_file};
 use super::{Disk, fail};
 
 #[derive(clap::Args)]
@@ -205,50 +205,34 @@ fn fzb_file(args: &LearnArgs, task: Task, rules: &str) -> Result<String, String>
     Ok(text)
 }
 
-/// The task and fold a run directory's `summary.json` records (either may be absent).
-pub fn run_task_and_fold(dir: &Path) -> Result<(Option<String>, Option<usize>), String> {
-    let p = dir.join("summary.json");
-    let text = std::fs::read_to_string(&p)
-        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))?;
-    let summary: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("`{}`: {e}", p.display()))?;
-    Ok((
-        summary.get("task").and_then(|v| v.as_str()).map(str::to_string),
-        summary.get("fold").and_then(|v| v.as_u64()).map(|f| f as usize),
-    ))
-}
-
 /// The best-of-run policy of a finished run directory, rebuilt from its `summary.json` (file,
 /// behavior, level, method, encoding) and `best-networks.json`: what `fzb score RUN_DIR` runs.
-pub fn load_policy(dir: &Path, task: Task) -> Result<(Arc<Problem>, Vec<rl::Learner>), String> {
-    let read = |name: &str| {
-        let p = dir.join(name);
-        std::fs::read_to_string(&p)
-            .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
-    };
-    let summary: serde_json::Value = serde_json::from_str(&read("summary.json")?)
-        .map_err(|e| format!("`{}`: {e}", dir.join("summary.json").display()))?;
-    let text = |k: &str| {
-        summary
-            .get(k)
-            .and_then(|v| v.as_str())
-            .map(str::to_string)
-            .ok_or_else(|| format!("`{}` has no `{k}`", dir.join("summary.json").display()))
-    };
+pub fn load_policy(
+    dir: &Path,
+    summary: &Summary,
+    task: Task,
+) -> Result<(Arc<Problem>, Vec<rl::Learner>), String> {
     let options = Options {
-        method: Method::parse(&text("method")?)?,
-        encoding: Encoding::parse(&text("encoding")?)?,
+        method: Method::parse(&summary.text("method")?)?,
+        encoding: Encoding::parse(&summary.text("encoding")?)?,
         prune: summary.get("prune").and_then(|v| v.as_bool()).unwrap_or(true),
         hierarchy: summary.get("hierarchy").and_then(|v| v.as_str()).map(str::to_string),
     };
-    let problem = Problem::new(&text("file")?, &Disk, &text("behavior")?, &text("level")?, task, &options)?;
-    let learners: Vec<rl::Learner> = serde_json::from_str(&read("best-networks.json")?)
+    let problem = Problem::new(
+        &summary.text("file")?,
+        &Disk,
+        &summary.text("behavior")?,
+        &summary.text("level")?,
+        task,
+        &options,
+    )?;
+    let learners: Vec<rl::Learner> = serde_json::from_str(&read_run_file(dir, "best-networks.json")?)
         .map_err(|e| format!("`{}`: {e}", dir.join("best-networks.json").display()))?;
     if let Err(e) = rl::run::fit(&problem, &learners) {
         return Err(format!(
             "the networks in `{}` do not fit `{}` as it is now (was the file changed since the run?): {e}",
             dir.display(),
-            text("file")?
+            summary.text("file")?
         ));
     }
     Ok((Arc::new(problem), learners))

@@ -9,6 +9,7 @@ use fzb::rl::Point;
 use fzb::rl::report::{self, EFFECTIVE, Record};
 
 use super::fail;
+use super::run_dir::{Summary, read_run_file};
 
 #[derive(clap::Args)]
 pub struct ReportArgs {
@@ -36,27 +37,13 @@ pub fn run(args: &ReportArgs) -> ExitCode {
     }
 }
 
-fn read(dir: &Path, name: &str) -> Result<String, String> {
-    let p = dir.join(name);
-    std::fs::read_to_string(&p)
-        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
-}
-
 fn record(dir: &str) -> Result<Record, String> {
     let d = Path::new(dir);
-    let summary: serde_json::Value =
-        serde_json::from_str(&read(d, "summary.json")?).map_err(|e| format!("`{dir}/summary.json`: {e}"))?;
-    let field = |k: &str| summary.get(k).ok_or_else(|| format!("`{dir}/summary.json` has no `{k}`"));
-    let number =
-        |k: &str| field(k)?.as_f64().ok_or_else(|| format!("`{dir}/summary.json`: `{k}` is not a number"));
-    let method = field("method")?.as_str().unwrap_or("?").to_string();
-    let group = if method == "composite" {
-        format!("{method} {}", field("level")?.as_str().unwrap_or("?"))
-    } else {
-        method
-    };
+    let summary = Summary::read(d)?;
+    let method = summary.text("method")?;
+    let group = if method == "composite" { format!("{method} {}", summary.text("level")?) } else { method };
     let mut curve = Vec::new();
-    for (n, line) in read(d, "curve.csv")?.lines().enumerate().skip(1) {
+    for (n, line) in read_run_file(d, "curve.csv")?.lines().enumerate().skip(1) {
         let bad = || format!("`{dir}/curve.csv` line {}: expected updates,episodes,train,validation", n + 1);
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != 4 {
@@ -71,11 +58,11 @@ fn record(dir: &str) -> Result<Record, String> {
     }
     Ok(Record {
         group,
-        fold: number("fold")? as u64,
-        seed: number("seed")? as u64,
-        validation: number("validation")?,
-        test: number("test")?,
-        seconds: number("seconds")?,
+        fold: summary.number("fold")? as u64,
+        seed: summary.number("seed")? as u64,
+        validation: summary.number("validation")?,
+        test: summary.number("test")?,
+        seconds: summary.number("seconds")?,
         curve,
     })
 }

@@ -1,6 +1,7 @@
 //! What `fzb evolve` and `fzb learn` share about a run: its output directory, the checkpoint in
 //! it (read for `--resume`, saved atomically after each step), the three subsets of its fold and
-//! the progress bar on standard error.
+//! the progress bar on standard error — and how `fzb score` and `fzb report` read a finished run
+//! back ([`read_run_file`], [`Summary`]).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -111,6 +112,44 @@ impl FoldEnvs {
             validation: load(Subset::Validation)?,
             test: load(Subset::Test)?,
         })
+    }
+}
+
+/// A file of a finished run directory, with an error that says what the directory should be.
+pub(super) fn read_run_file(dir: &std::path::Path, name: &str) -> Result<String, String> {
+    let p = dir.join(name);
+    std::fs::read_to_string(&p)
+        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
+}
+
+/// A finished run's `summary.json`, read once, with field accessors whose errors name the file.
+pub(super) struct Summary {
+    path: String,
+    value: serde_json::Value,
+}
+
+impl Summary {
+    pub fn read(dir: &std::path::Path) -> Result<Summary, String> {
+        let path = dir.join("summary.json").display().to_string();
+        let value = serde_json::from_str(&read_run_file(dir, "summary.json")?)
+            .map_err(|e| format!("`{path}`: {e}"))?;
+        Ok(Summary { path, value })
+    }
+
+    /// The field, if present.
+    pub fn get(&self, key: &str) -> Option<&serde_json::Value> {
+        self.value.get(key)
+    }
+
+    pub fn text(&self, key: &str) -> Result<String, String> {
+        self.get(key)
+            .and_then(|v| v.as_str())
+            .map(str::to_string)
+            .ok_or_else(|| format!("`{}` has no text `{key}`", self.path))
+    }
+
+    pub fn number(&self, key: &str) -> Result<f64, String> {
+        self.get(key).and_then(|v| v.as_f64()).ok_or_else(|| format!("`{}` has no number `{key}`", self.path))
     }
 }
 

@@ -182,14 +182,16 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
 pub fn score(args: &ScoreArgs) -> ExitCode {
     let run_dir = Path::new(&args.file).is_dir();
     // A run directory's own task and fold are the defaults (its summary says them).
-    let (run_task, run_fold) = if run_dir {
-        match super::learn::run_task_and_fold(Path::new(&args.file)) {
-            Ok(x) => x,
+    let summary = if run_dir {
+        match super::run_dir::Summary::read(Path::new(&args.file)) {
+            Ok(s) => Some(s),
             Err(e) => return fail(e),
         }
     } else {
-        (None, None)
+        None
     };
+    let run_task = summary.as_ref().and_then(|s| s.text("task").ok());
+    let run_fold = summary.as_ref().and_then(|s| s.get("fold")?.as_u64()).map(|f| f as usize);
     let Some(task_name) = args.task.clone().or_else(|| run_task.clone()) else {
         return fail("--task is required: the task to score in, e.g. `--task ca-gs-2d`");
     };
@@ -225,10 +227,10 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             }
         }
     }
-    let episodes = if run_dir {
+    let episodes = if let Some(summary) = &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
-        let scored =
-            super::learn::load_policy(Path::new(&args.file), task).and_then(|(problem, learners)| {
+        let scored = super::learn::load_policy(Path::new(&args.file), summary, task).and_then(
+            |(problem, learners)| {
                 let runs = fzb::rl::evaluate(&problem, &learners, &envs)?;
                 Ok(envs
                     .iter()
@@ -240,7 +242,8 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
                         outcome: r.outcome,
                     })
                     .collect::<Vec<_>>())
-            });
+            },
+        );
         match scored {
             Ok(e) => e,
             Err(e) => return fail(e),

@@ -552,32 +552,36 @@ impl Engine {
         };
         // `activation = highest`: only the rule of highest activation above 0 fires (ties: the
         // earliest rule), found first.
-        let only = if ops.activation == RuleActivation::Highest {
-            let mut best: Option<(f64, usize)> = None;
+        // `activation = highest`: only the rule of highest activation above 0 fires (ties: the
+        // earliest rule), found first with its activation; otherwise every rule whose guard holds.
+        let highest = ops.activation == RuleActivation::Highest;
+        let mut winner: Option<(usize, f64)> = None;
+        if highest {
             for k in 0..fast.rules.len() {
                 let a = activation(k, &self.mu, &mut self.stack);
                 if let Some(t) = &mut self.trace {
                     t.activations[r as usize][k] = a; // every rule's degree, as fuzzylite traces
                 }
-                if a > 0.0 && best.is_none_or(|(b, _)| a > b) {
-                    best = Some((a, k));
+                if a > 0.0 && winner.is_none_or(|(_, b)| a > b) {
+                    winner = Some((k, a));
                 }
             }
-            Some(best.map(|(_, k)| k))
-        } else {
-            None
-        };
+        }
         let guarded = fast.groups.iter().filter(|(g, _)| self.mu[*g as usize] > 0.0).flat_map(|(_, ks)| ks);
-        for &k in guarded.chain(&fast.always) {
-            let rule = &fast.rules[k as usize];
-            let k = k as usize;
-            if only.is_some_and(|o| o != Some(k)) {
-                continue;
-            }
-            let a = activation(k, &self.mu, &mut self.stack);
-            if let Some(t) = &mut self.trace {
-                t.activations[r as usize][k] = a;
-            }
+        let every = (!highest).then(|| guarded.chain(&fast.always).map(|&k| (k as usize, None)));
+        let fired = winner.map(|(k, a)| (k, Some(a))).into_iter().chain(every.into_iter().flatten());
+        for (k, known) in fired {
+            let rule = &fast.rules[k];
+            let a = match known {
+                Some(a) => a,
+                None => {
+                    let a = activation(k, &self.mu, &mut self.stack);
+                    if let Some(t) = &mut self.trace {
+                        t.activations[r as usize][k] = a;
+                    }
+                    a
+                }
+            };
             if a <= 0.0 && !rule.hedged {
                 continue; // hedges aside, a rule that did not fire adds nothing
             }
