@@ -62,15 +62,19 @@ fn three_level_examples_show_the_modulation_difference() {
         orig_plan.modulation = fzb::operators::Modulation::Original;
         let mut orig = Engine::new(orig_plan.validated().unwrap());
         let alignment = plan.behavior_named("alignment").unwrap() as usize;
-        let mut differed = 0;
-        for k in 0..200 {
+        // Uniform states rarely leave every collision far away, where the calibrated
+        // FLOCKING-CA-GS roots let the flock speak: sample enough of them.
+        let (mut active, mut differed) = (0, 0);
+        for k in 0..4000 {
             let inputs: Vec<f64> = plan
                 .inputs
                 .iter()
                 .enumerate()
                 .map(|(i, v)| {
                     let var = plan.var(*v);
-                    let t = ((k * 7919 + i * 104729) % 1000) as f64 / 999.0;
+                    // A sixth of the values sit at each end of the universe.
+                    let u = ((k * 7919 + i * 104729) % 1000) as f64 / 999.0;
+                    let t = (1.5 * u - 0.25).clamp(0.0, 1.0);
                     var.min + t * (var.max - var.min)
                 })
                 .collect();
@@ -79,6 +83,7 @@ fn three_level_examples_show_the_modulation_difference() {
             let (fe, fo) = (ext.doas()[flocking as usize], orig.doas()[flocking as usize]);
             let threshold = plan.behaviors[flocking as usize].threshold;
             if fe >= threshold && fe > 0.0 && fo >= threshold && fo > 0.0 {
+                active += 1;
                 let want = orig.doas()[alignment] * fe;
                 assert!(
                     (ext.doas()[alignment] - want).abs() < 1e-9,
@@ -90,7 +95,10 @@ fn three_level_examples_show_the_modulation_difference() {
                 }
             }
         }
-        assert!(differed > 20, "{name}: the modes differed in only {differed} of 200 states");
+        assert!(
+            differed >= 10 && differed * 2 > active,
+            "{name}: the modes differed in only {differed} of {active} states with the flock active"
+        );
     }
 }
 

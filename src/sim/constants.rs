@@ -88,6 +88,17 @@ pub const INTERCEPTOR_SPEED: (f64, f64) = (0.2, 0.4);
 pub const INTERCEPT_FRACTION: (f64, f64) = (0.2, 0.8);
 pub const INTERCEPT_LEAD: f64 = 12.0;
 
+/// Calibration v3 (docs/simulator.md): FLOCKING-CA, which has no goal, gets this many
+/// obstacles crossing the team's start: each moves straight at a speed in
+/// `INTERCEPTOR_SPEED` towards a point within `TEAM_INTERCEPT_RADIUS` of the team's initial mean
+/// position (table B.7's agent initial position radius), reaching it after a number of steps
+/// uniform in `TEAM_INTERCEPT_STEPS`, while the team is still forming. Without them the team
+/// leaves table B.7's sparse obstacle field having met few obstacles, and a constant root
+/// policy that keeps collision avoidance high is as good as any.
+pub const TEAM_INTERCEPTORS: usize = 3;
+pub const TEAM_INTERCEPT_RADIUS: f64 = 15.0;
+pub const TEAM_INTERCEPT_STEPS: (f64, f64) = (40.0, 200.0);
+
 /// Seed of the committed environment sets (`data/envs`).
 pub const DEFAULT_SEED: u64 = 2009;
 /// Environments per task, in folds of [`FOLD_SIZE`] (seed §6.1).

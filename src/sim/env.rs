@@ -247,6 +247,23 @@ pub fn generate(task: &Task, seed: u64, index: usize) -> Environment {
                 }
             }
         }
+    } else {
+        // Calibration v3: obstacles crossing the start of a team that has no goal.
+        for _ in 0..p.interceptors {
+            for _ in 0..PLACEMENT_ATTEMPTS {
+                let target = in_ball(&mut rng, dim, centroid, TEAM_INTERCEPT_RADIUS);
+                let steps = uniform(&mut rng, TEAM_INTERCEPT_STEPS);
+                let speed = uniform(&mut rng, p.interceptor_speed);
+                let u = direction(&mut rng, dim);
+                let position = [0, 1, 2].map(|k| target[k] + speed * steps * u[k]);
+                let radius = uniform(&mut rng, p.obstacle_size) / 2.0;
+                if agents.iter().all(|a| dist(a.position, position) - radius >= p.min_obstacle_agent) {
+                    let velocity = u.map(|c| -c * speed);
+                    obstacles.push(Obstacle { position, radius, velocity, wander: false });
+                    break;
+                }
+            }
+        }
     }
     // Seed §6.1: an obstacle moving straight towards the agents' initial position.
     if p.chaser {

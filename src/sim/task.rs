@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::constants::{
     CA_SURVIVAL_REWARD, FLOCKING_SURVIVAL_REWARD, INTERCEPTOR_SPEED, INTERCEPTORS, MIN_AGENT_SPEED,
-    TEAM_MAX_INITIAL_SPEED,
+    TEAM_INTERCEPTORS, TEAM_MAX_INITIAL_SPEED,
 };
 
 /// 2-D or 3-D world.
@@ -95,7 +95,8 @@ pub struct TaskDef {
     pub parts: Parts,
     /// The primitive task a single-primitive task is (`None` for composite tasks).
     pub primitive: Option<PrimitiveTask>,
-    /// Reward per step survived (seed §6.3: COLLISIONAVOIDANCE 0.1, FLOCKING 0.09).
+    /// Reward per step survived (seed §6.3: COLLISIONAVOIDANCE 0.1, FLOCKING 0.09; FLOCKING-CA
+    /// too, which has no goal: table C.8's means are positive, so the seed gave it there).
     pub survival_reward: f64,
 }
 
@@ -151,7 +152,13 @@ pub const TASKS: &[TaskDef] = &[
     row(TaskKind::CaGs, "ca-gs", parts(true, true, false, NO_FLOCK), None, 0.0),
     row(TaskKind::CaGsRa, "ca-gs-ra", parts(true, true, true, NO_FLOCK), None, 0.0),
     row(TaskKind::Flocking, "flocking", parts(false, false, false, FLOCK), None, FLOCKING_SURVIVAL_REWARD),
-    row(TaskKind::FlockingCa, "flocking-ca", parts(true, false, false, FLOCK), None, 0.0),
+    row(
+        TaskKind::FlockingCa,
+        "flocking-ca",
+        parts(true, false, false, FLOCK),
+        None,
+        FLOCKING_SURVIVAL_REWARD,
+    ),
     row(TaskKind::FlockingCaGs, "flocking-ca-gs", parts(true, true, false, FLOCK), None, 0.0),
     row(TaskKind::FlockingCaGsRa, "flocking-ca-gs-ra", parts(true, true, true, FLOCK), None, 0.0),
 ];
@@ -272,7 +279,8 @@ pub struct Params {
     pub chaser: bool,
     /// Obstacles crossing the way to the goal (calibration v2, docs/simulator.md): each moves
     /// straight at a speed in `interceptor_speed` towards a point of the start–goal segment,
-    /// timed to get there when an agent cruising at full speed would.
+    /// timed to get there when an agent cruising at full speed would; in a task without a goal
+    /// (FLOCKING-CA, calibration v3) towards a point near the team's start (`TEAM_INTERCEPT_*`).
     pub interceptors: usize,
     pub interceptor_speed: Range,
 }
@@ -381,6 +389,8 @@ fn params(kind: TaskKind, dim: Dim) -> Params {
             obstacle_radius: 200.0,
             min_obstacle_agent: 8.0,
             min_obstacle_separation: 12.0,
+            interceptors: TEAM_INTERCEPTORS,
+            interceptor_speed: INTERCEPTOR_SPEED,
             ..team((5, 8), 15.0)
         },
         // Table B.8.
