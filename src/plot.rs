@@ -2,9 +2,13 @@
 //! `<text>`, sized by an estimate: no system font is read): a variable's terms over its
 //! universe ([`terms_svg`]) and a control surface, as MATLAB's `gensurf` draws one
 //! ([`Surface`]: one output over a grid of two inputs, the others fixed; a heat map with axes,
-//! a colour bar and the grid as CSV).
+//! a colour bar and the grid as CSV); the behavior DAG of a hierarchy is `hierarchy.rs`'s.
+
+mod hierarchy;
 
 use plotters::prelude::*;
+
+pub use hierarchy::{Evaluation, children_of, hierarchy_svg, level_of};
 
 use crate::engine::Engine;
 use crate::plan::Plan;
@@ -36,7 +40,7 @@ pub fn colormap(t: f64) -> RGBColor {
 }
 
 /// A value for a title: at most 4 decimals, trailing zeros dropped (`1.5708`, `0.5`).
-fn short(v: f64) -> String {
+pub(crate) fn short(v: f64) -> String {
     let s = format!("{v:.4}");
     let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
     if s == "-0" { "0".to_string() } else { s.to_string() }

@@ -116,7 +116,7 @@ pub fn run(args: &EvalArgs) -> ExitCode {
 /// Input values from `--set NAME=VALUE`, in plan order. An unknown name lists the inputs and
 /// suggests the nearest; a name given twice is refused; a value outside its universe is warned
 /// about (a hierarchy clamps it, an imported engine clamps only with `lock-range`).
-fn inputs_from_sets(plan: &Plan, sets: &[String]) -> Result<Vec<f64>, String> {
+pub(super) fn inputs_from_sets(plan: &Plan, sets: &[String]) -> Result<Vec<f64>, String> {
     let mut values = vec![None; plan.inputs.len()];
     for s in sets {
         let (name, value) = s.split_once('=').ok_or_else(|| format!("`--set {s}`: expected NAME=VALUE"))?;

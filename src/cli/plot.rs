@@ -1,7 +1,8 @@
-//! `fzb plot`: a variable's terms over its universe (`--variable V`), or a control surface
-//! (`--surface OUTPUT --x A --y B [--fix C=VALUE …]`: the output over a grid of two inputs, the
-//! others held, as an SVG heat map with a colour bar and the grid as CSV beside it), for a
-//! `.fzb` hierarchy or an imported `.fll`/`.fcl` engine (`fzb::plot`).
+//! `fzb plot`: the behavior hierarchy (the default: its DAG, optionally with the DOAs of one
+//! evaluation, `--set NAME=VALUE …`), a variable's terms over its universe (`--variable V`), or
+//! a control surface (`--surface OUTPUT --x A --y B [--fix C=VALUE …]`: the output over a grid of
+//! two inputs, the others held, as an SVG heat map with a colour bar and the grid as CSV beside
+//! it), for a `.fzb` hierarchy or an imported `.fll`/`.fcl` engine (`fzb::plot`).
 
 use std::process::ExitCode;
 
@@ -19,11 +20,16 @@ const MAX_POINTS: usize = 401;
 pub struct PlotArgs {
     /// A .fzb file, or an FLL (.fll) or FCL (.fcl) engine.
     file: String,
-    /// The hierarchy of a .fzb file (default: the first the file itself declares).
+    /// The hierarchy of a .fzb file (default: the first the file itself declares). Without
+    /// --variable or --surface, its behavior DAG is drawn.
     #[arg(long)]
     hierarchy: Option<String>,
+    /// Annotate the hierarchy with the DOAs and priorities of one evaluation: an input value,
+    /// `NAME=VALUE` (as `fzb eval` takes them; every input once).
+    #[arg(long = "set", value_name = "NAME=VALUE", conflicts_with_all = ["variable", "surface"])]
+    set: Vec<String>,
     /// Draw this variable's terms over its universe.
-    #[arg(long, conflicts_with = "surface", required_unless_present = "surface")]
+    #[arg(long, conflicts_with = "surface")]
     variable: Option<String>,
     /// Draw this output over a grid of the inputs --x and --y (a control surface); the grid is
     /// written as CSV beside the SVG (OUT.csv for -o OUT.svg).
@@ -60,6 +66,9 @@ pub fn run(args: &PlotArgs) -> ExitCode {
         Ok(p) => p,
         Err(code) => return code,
     };
+    if args.variable.is_none() && args.surface.is_none() {
+        return hierarchy(&plan, args);
+    }
     if let Some(name) = &args.variable {
         let var = match plot::variable(&plan, name) {
             Ok(v) => v,
@@ -150,4 +159,34 @@ pub fn run(args: &PlotArgs) -> ExitCode {
         eprintln!("wrote {out} and {csv_path}");
     }
     code
+}
+
+/// The behavior DAG, annotated with one evaluation when `--set` gives the inputs.
+fn hierarchy(plan: &fzb::plan::Plan, args: &PlotArgs) -> ExitCode {
+    if plan.flat.is_some() {
+        return fail_usage(format!(
+            "`{}` is an imported engine: it has no behavior hierarchy; give --variable V or --surface OUTPUT",
+            args.file
+        ));
+    }
+    let eval = if args.set.is_empty() {
+        None
+    } else {
+        let inputs = match super::eval::inputs_from_sets(plan, &args.set) {
+            Ok(v) => v,
+            Err(e) => return fail(e),
+        };
+        let mut engine = match plan.clone().validated() {
+            Ok(p) => Engine::new(p),
+            Err(e) => return fail(format!("`{}`: {e}", args.file)),
+        };
+        match plot::Evaluation::run(&mut engine, &inputs) {
+            Ok(e) => Some(e),
+            Err(e) => return fail(e),
+        }
+    };
+    match plot::hierarchy_svg(plan, eval.as_ref()) {
+        Ok(svg) => write_out(args.output.as_deref(), &svg),
+        Err(e) => fail(e),
+    }
 }
