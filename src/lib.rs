@@ -99,6 +99,7 @@ pub mod operators;
 pub mod plan;
 pub mod plot;
 pub mod render;
+pub mod replay;
 pub mod rl;
 pub mod sim;
 pub mod source;

@@ -31,6 +31,10 @@ pub struct SimulateArgs {
     /// Draw the world and the paths (seen from above).
     #[arg(long, value_name = "OUT.svg")]
     svg: Option<String>,
+    /// Write a self-contained HTML page that replays the episode: the world, a step slider, each
+    /// behavior's DOA and priority over time, the selected agent's sensors (docs/simulator.md).
+    #[arg(long, value_name = "OUT.html")]
+    html: Option<String>,
     #[command(flatten)]
     diagnostics: DiagnosticFlags,
 }
@@ -114,16 +118,25 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
         Err(c) => return c,
     };
     super::mismatch::warn(&plan, &task);
-    let mut controller = match Controller::new(plan) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
+    // The replay records the same episode (the same loop, with a hook that copies the DOAs).
+    let (episode, rows, recording) = if args.html.is_some() {
+        match fzb::replay::record(&plan, task, &env) {
+            Ok(r) => (r.episode.clone(), Vec::new(), Some(r)),
+            Err(e) => return fail(e),
+        }
+    } else {
+        let mut controller = match Controller::new(plan) {
+            Ok(c) => c,
+            Err(e) => return fail(e),
+        };
+        let mut rows = Vec::new();
+        let want_rows = args.trace.is_some() || args.svg.is_some();
+        match sim::run_episode(&mut controller, task, &env, want_rows.then_some(&mut rows)) {
+            Ok(e) => (e, rows, None),
+            Err(e) => return fail(e),
+        }
     };
-    let mut rows = Vec::new();
-    let want_rows = args.trace.is_some() || args.svg.is_some();
-    let episode = match sim::run_episode(&mut controller, task, &env, want_rows.then_some(&mut rows)) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
-    };
+    let rows = recording.as_ref().map_or(&rows, |r| &r.trace);
     let summary = format!(
         "{}: {} after {} steps, total reward {:.3}",
         env.name,
@@ -139,7 +152,7 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
             csv.push_str(n);
         }
         csv.push('\n');
-        for r in &rows {
+        for r in rows {
             csv.push_str(&format!(
                 "{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.step,
@@ -165,8 +178,14 @@ pub fn simulate(args: &SimulateArgs) -> ExitCode {
         }
     }
     if let Some(path) = &args.svg {
-        let picture = sim::svg::render(&env, &rows, &format!("{} — {summary}", task.name()));
+        let picture = sim::svg::render(&env, rows, &format!("{} — {summary}", task.name()));
         if write_out(Some(path), &picture) != ExitCode::SUCCESS {
+            return ExitCode::FAILURE;
+        }
+    }
+    if let (Some(path), Some(rec)) = (&args.html, &recording) {
+        let page = fzb::replay::page(rec, &format!("{} — {summary}", task.name()));
+        if write_out(Some(path), &page) != ExitCode::SUCCESS {
             return ExitCode::FAILURE;
         }
     }
