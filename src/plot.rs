@@ -2,8 +2,9 @@
 //! `<text>`, sized by an estimate: no system font is read): a variable's terms over its
 //! universe ([`terms_svg`]) and a control surface, as MATLAB's `gensurf` draws one
 //! ([`Surface`]: one output over a grid of two inputs, the others fixed; a heat map with axes,
-//! a colour bar and the grid as CSV); the behavior DAG of a hierarchy is `hierarchy.rs`'s.
+//! a colour bar, optional contour lines (`contour.rs`) and the grid as CSV); the behavior DAG of a hierarchy is `hierarchy.rs`'s.
 
+pub mod contour;
 mod hierarchy;
 
 use plotters::prelude::*;
@@ -205,8 +206,9 @@ impl Surface {
         }
     }
 
-    /// A heat map with axes, a title naming the fixed inputs and a colour bar.
-    pub fn svg(&self) -> Result<String, String> {
+    /// A heat map with axes, a title naming the fixed inputs and a colour bar; with `contours`
+    /// above 0, at most that many contour lines at round levels, each also marked on the bar.
+    pub fn svg(&self, contours: usize) -> Result<String, String> {
         let (lo, hi) = self.range();
         let n = self.x.1.len();
         let (x0, x1) = (self.x.1[0], self.x.1[n - 1]);
@@ -251,6 +253,14 @@ impl Surface {
                 })
             });
             chart.draw_series(cells).map_err(err)?;
+            let levels = contour::levels(lo, hi, contours);
+            let line = BLACK.mix(0.8).stroke_width(1);
+            for &level in &levels {
+                let segments = contour::segments(&self.x.1, &self.y.1, &self.values, level);
+                chart
+                    .draw_series(segments.into_iter().map(|s| PathElement::new(s.to_vec(), line)))
+                    .map_err(err)?;
+            }
             let mut bar = ChartBuilder::on(&right)
                 .margin_top(40)
                 .margin_bottom(57)
@@ -275,6 +285,8 @@ impl Surface {
                 Rectangle::new([(0.0, a), (1.0, b)], colormap((k as f64 + 0.5) / steps as f64).filled())
             }))
             .map_err(err)?;
+            bar.draw_series(levels.iter().map(|l| PathElement::new(vec![(0.0, *l), (1.0, *l)], line)))
+                .map_err(err)?;
             root.present().map_err(err)?;
         }
         Ok(svg)

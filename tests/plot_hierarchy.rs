@@ -2,7 +2,9 @@
 //! 4.1–4.6 draw it — composites with their level, primitives on the bottom row, one box per
 //! shared child with an edge from each parent — optionally annotated with one evaluation's DOAs
 //! (`--set`), which must be the DOAs `fzb eval` reports. The picture of CA-GS is a reviewed
-//! snapshot; the rest is read back from the SVG's structure.
+//! snapshot; the rest is read back from the SVG's structure. Also here: the contour lines of
+//! `fzb plot --surface … --contours N` (item 3; the marching squares are unit-tested in
+//! `src/plot/contour.rs`).
 
 use std::process::{Command, Output};
 
@@ -192,4 +194,34 @@ fn mistakes_are_reported_not_drawn() {
     let engine = "fuzz/seeds/fll_import/heater.fll";
     let (_, err) = exits(&["plot", engine], 2);
     assert!(err.contains("no behavior hierarchy"), "{err}");
+}
+
+#[test]
+fn a_surface_takes_contour_lines() {
+    let dir = std::env::temp_dir().join(format!("fzb-plot-contours-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let count = |contours: &str| {
+        let out = dir.join(format!("s{contours}.svg"));
+        let args = [
+            "plot",
+            "examples/ca_gs.fzb",
+            "--surface",
+            "steer_yaw",
+            "--x",
+            "collision_theta",
+            "--y",
+            "time_to_collision",
+            "--contours",
+            contours,
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        exits(&args, 0);
+        std::fs::read_to_string(&out).unwrap().matches("<polyline").count()
+    };
+    let (none, some) = (count("0"), count("8"));
+    assert!(some > none + 50, "contours add line segments: {none} -> {some}");
+    let (_, err) = exits(&["plot", "examples/ca_gs.fzb", "--contours", "3"], 2);
+    assert!(err.contains("--surface"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,8 +1,8 @@
 //! `fzb plot`: the behavior hierarchy (the default: its DAG, optionally with the DOAs of one
 //! evaluation, `--set NAME=VALUE …`), a variable's terms over its universe (`--variable V`), or
 //! a control surface (`--surface OUTPUT --x A --y B [--fix C=VALUE …]`: the output over a grid of
-//! two inputs, the others held, as an SVG heat map with a colour bar and the grid as CSV beside
-//! it), for a `.fzb` hierarchy or an imported `.fll`/`.fcl` engine (`fzb::plot`).
+//! two inputs, the others held, as an SVG heat map with a colour bar, `--contours N` lines, and
+//! the grid as CSV beside it), for a `.fzb` hierarchy or an imported `.fll`/`.fcl` engine (`fzb::plot`).
 
 use std::process::ExitCode;
 
@@ -15,6 +15,8 @@ use super::files::write_out;
 
 /// The most grid points per axis of a surface (401² evaluations).
 const MAX_POINTS: usize = 401;
+/// The most contour lines of a surface.
+const MAX_CONTOURS: usize = 20;
 
 #[derive(clap::Args)]
 pub struct PlotArgs {
@@ -44,6 +46,10 @@ pub struct PlotArgs {
     /// Hold another input at a value, `NAME=VALUE` (default: the middle of its universe).
     #[arg(long, value_name = "NAME=VALUE", requires = "surface")]
     fix: Vec<String>,
+    /// Draw at most this many contour lines over the surface, at round levels (0 to 20; they
+    /// are also marked on the colour bar).
+    #[arg(long, default_value_t = 0, requires = "surface")]
+    contours: usize,
     /// Grid points per axis of a surface (2 to 401).
     #[arg(long, default_value_t = 41)]
     points: usize,
@@ -141,7 +147,13 @@ pub fn run(args: &PlotArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let svg = match surface.svg() {
+    if args.contours > MAX_CONTOURS {
+        return fail_usage(format!(
+            "--contours is {}; a surface takes 0 to {MAX_CONTOURS} lines",
+            args.contours
+        ));
+    }
+    let svg = match surface.svg(args.contours) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
