@@ -126,6 +126,35 @@ fn a_dag_has_one_box_per_behavior_and_an_edge_per_parent() {
 }
 
 #[test]
+fn an_edge_that_spans_rows_passes_between_the_boxes() {
+    // Fig. 4.5b/4.6b: the root weights the reused FLOCKING composite and three primitives
+    // directly, so those three edges cross FLOCKING's row.
+    let (svg, _) = exits(&["plot", "examples/flocking_ca_gs_ra_reuse.fzb"], 0);
+    let b = boxes(&svg);
+    let flocking = b.iter().find(|x| x.name == "flocking").unwrap();
+    let rect = tags(&flocking.text, "<rect").into_iter().next().unwrap();
+    let left: f64 = attr(rect, "x").unwrap().parse().unwrap();
+    let right = left + attr(rect, "width").unwrap().parse::<f64>().unwrap();
+    let mut crossing = 0;
+    for edge in tags(&svg, "class=\"edge\"") {
+        let d = attr(edge, "d").unwrap();
+        // The straight pieces (`L`) are the edge's way down through a row it crosses.
+        for piece in d.split(" L").skip(1) {
+            let x: f64 = piece.split(',').next().unwrap().parse().unwrap();
+            assert!(x < left || x > right, "{d} passes through flocking's box [{left}, {right}]");
+            crossing += 1;
+        }
+    }
+    let from_root = |to: &str| {
+        tags(&svg, &format!("data-to=\"{to}\""))
+            .iter()
+            .any(|t| t.contains("data-from=\"flocking_ca_gs_ra_reuse\""))
+    };
+    assert!(["collision_avoidance", "goal_seek", "runaway"].iter().all(|c| from_root(c)));
+    assert_eq!(crossing, 3, "one straight piece per edge from the root to a primitive");
+}
+
+#[test]
 fn the_annotation_is_the_evaluation_fzb_eval_reports() {
     let sets = ["--set", "s1=0.8", "--set", "s2=0.3"];
     let mut args = vec!["plot", DAG, "--hierarchy", "dag_overrides"];

@@ -5,9 +5,10 @@
 //! hierarchy is a DAG). Optionally every box shows the final DOA and priority of one evaluation
 //! ([`Evaluation`]); a behavior the evaluation skipped is drawn faded and dashed.
 //!
-//! A layered layout: composites on the row of their longest path from the root, rows ordered by
-//! the mean position of their parents, then of their children (a few sweeps; the hierarchies of
-//! the seed have at most a dozen boxes). Hand-written SVG, like `src/sim/svg.rs`: `plotters`
+//! A layered layout: composites on the row of their longest path from the root, a dummy point
+//! on every row a long edge crosses (so it runs between that row's boxes), rows ordered by the
+//! mean position of their parents, then of their children (a few sweeps; the hierarchies of the
+//! seed have at most a dozen boxes). Hand-written SVG, like `src/sim/svg.rs`: `plotters`
 //! has no graph layout, and the output is a pure function of the plan (byte for byte).
 
 use std::fmt::Write;
@@ -47,12 +48,21 @@ const TITLE: f64 = 44.0;
 const CIRCLE: f64 = 6.0;
 const LEGEND_LINE: f64 = 22.0;
 
+/// A box of the layout: a behavior, or a *dummy* — a point on an edge that spans rows, which
+/// the ordering places like a box so that long edges pass between the boxes of the rows they
+/// cross, not through them.
 struct Node {
     name: String,
     /// The level a composite runs at; `None` for a primitive.
     level: Option<String>,
     children: Vec<usize>,
     parents: Vec<usize>,
+    /// The dummies on the edge to each child (parallel to `children`).
+    via: Vec<Vec<usize>>,
+    /// Neighbours in the layout: the next box or dummy on each edge above and below.
+    up: Vec<usize>,
+    down: Vec<usize>,
+    dummy: bool,
     row: usize,
     width: f64,
     /// Centre of the box.
@@ -84,7 +94,7 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
         "hierarchy {}: {}-level, {} behaviors (modulation {})",
         plan.hierarchy,
         rows.len(),
-        nodes.len(),
+        plan.behaviors.len(),
         plan.modulation.keyword()
     );
     let mut width = place(&mut nodes, &rows) + 2.0 * MARGIN;
@@ -120,29 +130,51 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
     // Edges first, so the boxes cover their ends.
     s.push_str("<g class=\"edges\" fill=\"none\" stroke=\"#555\" stroke-width=\"1.5\">\n");
     for (p, parent) in nodes.iter().enumerate() {
-        let mut kids = parent.children.clone();
-        kids.sort_by(|a, b| nodes[*a].x.total_cmp(&nodes[*b].x));
-        for (k, &c) in kids.iter().enumerate() {
+        // The x where an edge leaves a box (its first hop) and where it enters (its last).
+        let first = |k: usize| nodes[*parent.via[k].first().unwrap_or(&parent.children[k])].x;
+        let mut kids: Vec<usize> = (0..parent.children.len()).collect();
+        kids.sort_by(|a, b| first(*a).total_cmp(&first(*b)));
+        for (slot, &k) in kids.iter().enumerate() {
+            let c = parent.children[k];
             let child = &nodes[c];
-            let sx = parent.x + parent.width * 0.6 * ((k as f64 + 1.0) / (kids.len() as f64 + 1.0) - 0.5);
-            let sy = row_y(parent.row) + box_h;
+            let sx = parent.x + parent.width * 0.6 * ((slot as f64 + 1.0) / (kids.len() as f64 + 1.0) - 0.5);
+            let last = |q: usize| {
+                let from = &nodes[q];
+                let k = from.children.iter().position(|x| *x == c).unwrap_or(0);
+                nodes[*from.via[k].last().unwrap_or(&q)].x
+            };
             let mut ins = child.parents.clone();
-            ins.sort_by(|a, b| nodes[*a].x.total_cmp(&nodes[*b].x));
+            ins.sort_by(|a, b| last(*a).total_cmp(&last(*b)));
             let j = ins.iter().position(|q| *q == p).unwrap_or(0);
             let ex = child.x + child.width * 0.6 * ((j as f64 + 1.0) / (ins.len() as f64 + 1.0) - 0.5);
-            let ey = row_y(child.row) - 2.0 * CIRCLE;
-            let mid = (sy + ey) / 2.0;
+            // Curves between rows, straight down through each dummy's row.
+            let mut points = vec![(sx, row_y(parent.row) + box_h)];
+            for d in &parent.via[k] {
+                points.push((nodes[*d].x, row_y(nodes[*d].row)));
+                points.push((nodes[*d].x, row_y(nodes[*d].row) + box_h));
+            }
+            points.push((ex, row_y(child.row) - 2.0 * CIRCLE));
+            let mut d = format!("M{:.1},{:.1}", points[0].0, points[0].1);
+            for (h, w) in points.windows(2).enumerate() {
+                let ((ax, ay), (bx, by)) = (w[0], w[1]);
+                if h % 2 == 0 {
+                    let mid = (ay + by) / 2.0;
+                    let _ = write!(d, " C{ax:.1},{mid:.1} {bx:.1},{mid:.1} {bx:.1},{by:.1}");
+                } else {
+                    let _ = write!(d, " L{bx:.1},{by:.1}");
+                }
+            }
             let _ = writeln!(
                 s,
-                r#"<path class="edge" data-from="{}" data-to="{}" d="M{sx:.1},{sy:.1} C{sx:.1},{mid:.1} {ex:.1},{mid:.1} {ex:.1},{ey:.1}"/>"#,
+                r#"<path class="edge" data-from="{}" data-to="{}" d="{d}"/>"#,
                 escape(&parent.name),
                 escape(&child.name)
             );
-            weight_circle(&mut s, ex, ey + CIRCLE);
+            weight_circle(&mut s, ex, row_y(child.row) - CIRCLE);
         }
     }
     s.push_str("</g>\n");
-    for (b, node) in nodes.iter().enumerate() {
+    for (b, node) in nodes.iter().enumerate().filter(|(_, n)| !n.dummy) {
         let y = row_y(node.row);
         let x = node.x - node.width / 2.0;
         let behavior = &plan.behaviors[b];
@@ -254,6 +286,10 @@ fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
                 level,
                 children,
                 parents: b.parents.iter().map(|p| *p as usize).collect(),
+                via: Vec::new(),
+                up: Vec::new(),
+                down: Vec::new(),
+                dummy: false,
                 row: 0,
                 width,
                 x: 0.0,
@@ -269,11 +305,40 @@ fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
     for n in nodes.iter_mut().filter(|n| n.level.is_none()) {
         n.row = bottom;
     }
+    // A dummy on every row an edge crosses; the layout's neighbours along each edge.
+    for p in 0..nodes.len() {
+        for c in nodes[p].children.clone() {
+            let mut hops = vec![p];
+            for row in nodes[p].row + 1..nodes[c].row {
+                hops.push(nodes.len());
+                nodes.push(Node {
+                    name: String::new(),
+                    level: None,
+                    children: Vec::new(),
+                    parents: Vec::new(),
+                    via: Vec::new(),
+                    up: Vec::new(),
+                    down: Vec::new(),
+                    dummy: true,
+                    row,
+                    width: 12.0,
+                    x: 0.0,
+                });
+            }
+            hops.push(c);
+            for w in hops.windows(2) {
+                nodes[w[0]].down.push(w[1]);
+                nodes[w[1]].up.push(w[0]);
+            }
+            nodes[p].via.push(hops[1..hops.len() - 1].to_vec());
+        }
+    }
     nodes
 }
 
 /// The rows, each ordered left to right: first as a depth-first walk from the root meets the
-/// behaviors, then by barycentre sweeps (stable sorts: ties keep their order).
+/// boxes and dummies, then by barycentre sweeps over the layout's neighbours (stable sorts:
+/// ties keep their order).
 fn order(nodes: &mut [Node]) -> Vec<Vec<usize>> {
     let count = nodes.iter().map(|n| n.row).max().unwrap_or(0) + 1;
     let mut rows: Vec<Vec<usize>> = vec![Vec::new(); count];
@@ -284,7 +349,7 @@ fn order(nodes: &mut [Node]) -> Vec<Vec<usize>> {
             continue;
         }
         rows[nodes[b].row].push(b);
-        stack.extend(nodes[b].children.iter().rev().filter(|c| !seen[**c]));
+        stack.extend(nodes[b].down.iter().rev().filter(|c| !seen[**c]));
     }
     for (b, s) in seen.iter().enumerate() {
         if !s {
@@ -299,8 +364,8 @@ fn order(nodes: &mut [Node]) -> Vec<Vec<usize>> {
                 .iter()
                 .map(|&b| {
                     let n = &nodes[b];
-                    let up = mean(n.parents.iter().map(|p| nodes[*p].x).collect());
-                    let down = mean(n.children.iter().map(|c| nodes[*c].x).collect());
+                    let up = mean(n.up.iter().map(|p| nodes[*p].x).collect());
+                    let down = mean(n.down.iter().map(|c| nodes[*c].x).collect());
                     if r > 0 { up.or(down) } else { down }.unwrap_or(n.x)
                 })
                 .collect();
