@@ -95,7 +95,7 @@ enum Command {
     Lint(lint::LintArgs),
     /// Convert a controller between .fzb, fuzzylite's FLL and IEC 61131-7 FCL.
     Convert(convert::ConvertArgs),
-    /// Run one episode of a navigation task.
+    /// Run one episode of a navigation task (a trace, a picture, or a replay page).
     Simulate(sim::SimulateArgs),
     /// Mean total reward of a hierarchy over a task's environments.
     Score(sim::ScoreArgs),
@@ -118,7 +118,7 @@ enum Command {
     /// Experiments from spec files: plan the runs, run them (one, all, or as array jobs), report.
     #[command(subcommand)]
     Experiment(experiment::ExperimentCommand),
-    /// Plot a variable's terms, or a control surface of two inputs (SVG, and the grid as CSV).
+    /// Plot the behavior hierarchy, a variable's terms, or a control surface of two inputs (SVG).
     Plot(plot::PlotArgs),
     /// Lay .fzb files out canonically (in place, or `--check` with a diff).
     Fmt(fmt::FmtArgs),
