@@ -103,7 +103,8 @@ fn whole_or(r: f64) -> Value {
     if r == r.trunc() && r.abs() < 1e15 { json!(r as i64) } else { json!(r) }
 }
 
-/// The page's data: the hierarchy, the world's extent and every agent's series.
+/// The page's data: the hierarchy, the sensors and motors with their universes, the step
+/// rewards and every agent's series (positions, headings, DOAs, priorities, sensors, commands).
 pub fn data(rec: &Recording, title: &str) -> Value {
     let plan = &rec.plan;
     let agents = rec.env.agents.len();
