@@ -2,7 +2,8 @@
 //! scored episode; the page is one offline file, the same bytes for the same episode; and in a
 //! real browser (Debian's headless Chromium) the page shows, at a step given by `#step=N` — the
 //! path the slider takes — the DOAs that the plan gives the sensors of that step in the trace,
-//! evaluated here independently of the recording. Screenshots at two steps are written to
+//! evaluated here independently of the recording, in its bars and in its picture of the
+//! hierarchy. Screenshots at two steps are written to
 //! `target/tmp/replay/` for a person to look at. The browser test is skipped (visibly) without
 //! `chromium`, unless `FZB_REQUIRE_CHROMIUM=1`.
 
@@ -177,6 +178,29 @@ fn doa_bars(dom: &str) -> Vec<(String, Option<f64>, f64)> {
         .collect()
 }
 
+/// The hierarchy picture's boxes in a dumped page: `(behavior, data-doa, bar width, full width)`.
+fn tree_bars(dom: &str) -> Vec<(String, Option<f64>, f64, f64)> {
+    let tree = &dom[dom.find("<section id=\"tree\"").unwrap()..];
+    tree.match_indices("<g class=\"behavior")
+        .map(|(i, _)| {
+            let group = &tree[i..i + tree[i..].find("</g>").unwrap()];
+            let at = group.find("<rect class=\"doa\"").unwrap();
+            let bar = &group[at..at + group[at..].find('>').unwrap()];
+            let get = |tag: &str, name: &str| {
+                let key = format!(" {name}=\"");
+                let from = tag.find(&key).unwrap() + key.len();
+                tag[from..from + tag[from..].find('"').unwrap()].to_string()
+            };
+            (
+                get(group, "data-name"),
+                get(bar, "data-doa").parse().ok(),
+                get(bar, "width").parse().unwrap(),
+                get(bar, "data-full").parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
 #[test]
 fn replay_in_a_real_browser() {
     let Some(chromium) = chromium() else { return };
@@ -236,6 +260,18 @@ fn replay_in_a_real_browser() {
                 "{name} at step {t}: page {value}, engine {want}"
             );
             assert!((width - 100.0 * value).abs() < 1e-6, "{name}: the bar is {width}% for DOA {value}");
+        }
+        // The hierarchy's picture shows the same DOAs.
+        let tree = tree_bars(&dom);
+        assert_eq!(tree.len(), plan.behaviors.len(), "{tree:?}");
+        for (name, value, width, full) in &tree {
+            let want = expected[t][plan.behavior_named(name).unwrap() as usize];
+            let value = value.unwrap_or_else(|| panic!("{name} has no DOA in the picture at step {t}"));
+            assert!(
+                (value - want).abs() <= 5e-4 * want.abs().max(1e-3),
+                "{name} at step {t}: picture {value}, engine {want}"
+            );
+            assert!((width - full * value).abs() <= 0.051, "{name}: bar {width} of {full} for DOA {value}");
         }
         dumps.push(bars);
     }

@@ -104,7 +104,8 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
         width = title_width;
     }
     let legend_y = row_y(rows.len() - 1) + box_h + 40.0;
-    let caption = eval.map(|e| caption_lines(e, width)).unwrap_or_default();
+    // The inputs of the evaluation (none given: the replay page fills the boxes in itself).
+    let caption = eval.filter(|e| !e.inputs.is_empty()).map(|e| caption_lines(e, width)).unwrap_or_default();
     let mut tail = String::new();
     let last = legend(&mut tail, legend_y, width, annotated);
     for (k, line) in caption.iter().enumerate() {
@@ -222,7 +223,7 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
             let filled = bar_w * d.clamp(0.0, 1.0);
             let _ = writeln!(
                 s,
-                r##"<rect x="{:.1}" y="{:.1}" width="{bar_w:.1}" height="7" fill="#ffffff" stroke="#999" stroke-width="0.5"/><rect class="doa" data-doa="{}" x="{:.1}" y="{:.1}" width="{filled:.1}" height="7" fill="#2b7a3d"/>"##,
+                r##"<rect x="{:.1}" y="{:.1}" width="{bar_w:.1}" height="7" fill="#ffffff" stroke="#999" stroke-width="0.5"/><rect class="doa" data-doa="{}" data-full="{bar_w:.1}" x="{:.1}" y="{:.1}" width="{filled:.1}" height="7" fill="#2b7a3d"/>"##,
                 x + 10.0,
                 y + 44.0,
                 super::short(d),
@@ -237,7 +238,7 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
             };
             let _ = writeln!(
                 s,
-                r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11" fill="#222">{label}</text>"##,
+                r##"<text class="doa-label" x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11" fill="#222">{label}</text>"##,
                 node.x,
                 y + 62.0
             );

@@ -1,8 +1,8 @@
 //! The episode replay (issue 18, item 4; `fzb simulate … --html OUT.html`): one self-contained,
 //! offline HTML page — inline CSS, JS and SVG, no network — that replays an episode: the world
 //! and every agent's path (`sim::svg`'s picture, with the agents moved over it), a step slider
-//! and a play button, each behavior's DOA and each priority over time as bars and lines, and
-//! the sensor values of the selected agent.
+//! and a play button, each behavior's DOA and each priority over time as bars and lines (and in
+//! `fzb plot`'s picture of the hierarchy), and the sensor values of the selected agent.
 //!
 //! [`record`] runs the one episode loop (`sim::run_episode_with`) with a [`Step`] hook that
 //! copies the engine's DOAs and priorities after every decision, so a recorded episode is the
@@ -18,7 +18,7 @@ use std::ops::ControlFlow;
 use serde_json::{Value, json};
 
 use crate::plan::Plan;
-use crate::plot::{children_of, level_of};
+use crate::plot::{Evaluation, children_of, hierarchy_svg, level_of};
 use crate::sim::wiring::{MOTORS, sensor_index};
 use crate::sim::{self, Actor, Controller, Environment, Episode, Sensors, Step, Task, TraceRow};
 
@@ -194,12 +194,30 @@ pub fn data(rec: &Recording, title: &str) -> Value {
 /// The replay page of `rec`; `title` heads it.
 pub fn page(rec: &Recording, title: &str) -> String {
     let world = sim::svg::render(&rec.env, &rec.trace, title);
+    // The hierarchy's picture with room for DOAs; the page fills them in at every step.
+    let blank = Evaluation {
+        inputs: Vec::new(),
+        doas: vec![0.0; rec.plan.behaviors.len()],
+        priorities: rec
+            .plan
+            .behaviors
+            .iter()
+            .map(|b| if b.priority.is_some() { 0.0 } else { f64::NAN })
+            .collect(),
+    };
+    let tree = hierarchy_svg(&rec.plan, Some(&blank)).unwrap_or_default();
     // Inside <script>, `</` would end the element; JSON allows `<\/` for it.
     let data = data(rec, title).to_string().replace("</", "<\\/");
     let title = title.replace('&', "&amp;").replace('<', "&lt;");
     fill(
         TEMPLATE,
-        &[("{{TITLE}}", &title), ("{{TITLE}}", &title), ("{{WORLD}}", &world), ("{{DATA}}", &data)],
+        &[
+            ("{{TITLE}}", &title),
+            ("{{TITLE}}", &title),
+            ("{{WORLD}}", &world),
+            ("{{HIERARCHY}}", &tree),
+            ("{{DATA}}", &data),
+        ],
     )
 }
 
