@@ -116,7 +116,10 @@ fn the_page_is_one_offline_file_and_the_same_bytes_each_time() {
     for b in &plan.behaviors {
         assert!(data.contains(&format!("\"name\":\"{}\"", b.name)), "{}", b.name);
     }
-    assert!(page.len() < 400_000, "{} bytes for 167 steps of 5 agents", page.len());
+    // Size: a fixed part (the page, the world picture) and a few hundred bytes per agent-step.
+    let rec = fzb::replay::record(&plan, Task::parse(TASK).unwrap(), &env()).unwrap();
+    let agent_steps = rec.episode.steps * rec.env.agents.len();
+    assert!(page.len() < 80_000 + 400 * agent_steps, "{} bytes for {agent_steps} agent-steps", page.len());
     // The world picture (with its legend and scale bar) is inline.
     assert!(
         page.contains("<svg xmlns=") && page.contains("class=\"scale\"") && page.contains("hazard</text>")
