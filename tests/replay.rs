@@ -221,31 +221,35 @@ fn replay_in_a_real_browser() {
         "--trace",
         csv.to_str().unwrap(),
     ]);
-    // The DOAs of agent 1 at every step, from the trace's sensors through a fresh engine.
+    // The DOAs the plan gives each step's sensors in the trace, through a fresh engine.
     let plan = example(FILE);
     let mut engine = Engine::new(plan.clone().validated().unwrap());
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
-    let agent = 1;
-    let mut expected: Vec<Vec<f64>> = vec![Vec::new()]; // step 0: no decision
+    // The DOAs of every agent at every step (step 0: no decision yet).
+    let agents = env().agents.len();
+    let mut by_agent: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new()]; agents];
     for line in lines {
         let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        if f[col("agent")] as usize != agent || f[col("step")] == 0.0 {
+        if f[col("step")] == 0.0 {
             continue;
         }
         let inputs: Vec<f64> = plan.inputs.iter().map(|v| f[col(&plan.var(*v).name)]).collect();
         engine.eval(&inputs).unwrap();
-        expected.push(engine.doas().to_vec());
+        by_agent[f[col("agent")] as usize].push(engine.doas().to_vec());
     }
-    // Two steps whose DOAs differ the most (the later of them against the first decision).
+    // The agent (not the first: `#agent=` is tested too) and step whose DOAs differ the most
+    // from its first decision's.
     let distance = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f64>();
     let first = 1;
-    let second = (2..expected.len()).max_by(|a, b| {
-        distance(&expected[*a], &expected[first]).total_cmp(&distance(&expected[*b], &expected[first]))
-    });
-    let second = second.unwrap();
+    let spread = |a: usize, t: usize| distance(&by_agent[a][t], &by_agent[a][first]);
+    let (agent, second) = (1..agents)
+        .flat_map(|a| (2..by_agent[a].len()).map(move |t| (a, t)))
+        .max_by(|x, y| spread(x.0, x.1).total_cmp(&spread(y.0, y.1)))
+        .unwrap();
+    let expected = &by_agent[agent];
     assert!(distance(&expected[first], &expected[second]) > 0.2, "a test of two steps that differ");
     let url = |t: usize| format!("file://{}#step={t}&agent={agent}", html.display());
     let mut dumps = Vec::new();
