@@ -115,9 +115,20 @@ pub enum Shape {
     Points {
         points: Vec<(f64, f64)>,
     },
-    /// Any expression in `x` (only [`crate::math::Leaf::X`] leaves).
+    /// Any expression in `x` (only [`crate::math::Leaf::X`] leaves), or — as a Takagi-Sugeno
+    /// output term of an imported engine — in `x` and the engine's variables (`Leaf::Var`).
     Function {
         expr: MathExpr,
+    },
+    /// fuzzylite's `Constant`: `value` whatever `x` (a Takagi-Sugeno output term).
+    Constant {
+        value: f64,
+    },
+    /// fuzzylite's `Linear` (a Takagi-Sugeno output term): `Σ c_i · input_i` over the crisp
+    /// inputs in order, plus the last coefficient when there is one more than inputs. Its value
+    /// needs the inputs: [`Shape::eval`] gives 0.
+    Linear {
+        coefficients: Vec<f64>,
     },
 }
 
@@ -193,7 +204,10 @@ macro_rules! shapes {
                     $(Shape::$variant { $($param),* } => {
                         ShapeKind::named($name).map(|k| (k, vec![$(*$param),*]))
                     })*
-                    Shape::Points { .. } | Shape::Function { .. } => None,
+                    Shape::Points { .. }
+                    | Shape::Function { .. }
+                    | Shape::Constant { .. }
+                    | Shape::Linear { .. } => None,
                 }
             }
         }
@@ -460,6 +474,54 @@ impl Shape {
                 let y = expr.eval(&|l| if l == Leaf::X { x } else { f64::NAN });
                 if y.is_finite() { y } else { 0.0 }
             }
+            Shape::Constant { value } => value,
+            Shape::Linear { .. } => 0.0,
+        }
+    }
+
+    /// Whether the shape is monotonic, so that a Tsukamoto defuzzifier can invert it
+    /// ([`Shape::tsukamoto`]): fuzzylite's `Ramp`, `Sigmoid`, `SShape`, `ZShape`, `Concave`
+    /// and (pyfuzzylite 8) `Arc`.
+    pub fn is_monotonic(&self) -> bool {
+        matches!(
+            self,
+            Shape::Ramp { .. }
+                | Shape::Sigmoid { .. }
+                | Shape::SShape { .. }
+                | Shape::ZShape { .. }
+                | Shape::Concave { .. }
+                | Shape::Arc { .. }
+        )
+    }
+
+    /// fuzzylite's Tsukamoto inverse of a monotonic shape of height `h`: the `x` where the
+    /// height-scaled membership is `y` (`nan` for shapes that are not monotonic). The inverses
+    /// are fuzzylite 7's and pyfuzzylite 8's closed forms (fuzzylite 6.0 agrees on `Ramp`).
+    pub fn tsukamoto(&self, y: f64, h: f64) -> f64 {
+        match *self {
+            Shape::Ramp { start: s, end: e } => s + (e - s) * y / h,
+            Shape::Sigmoid { inflection: i, slope } => i + (h / y - 1.0).ln() / -slope,
+            Shape::SShape { start: s, end: e } => {
+                if y <= h / 2.0 {
+                    s + (e - s) * (y / (2.0 * h)).sqrt()
+                } else {
+                    e - (e - s) * ((h - y) / (2.0 * h)).sqrt()
+                }
+            }
+            Shape::ZShape { start: s, end: e } => {
+                if y <= h / 2.0 {
+                    e - (e - s) * (y / (2.0 * h)).sqrt()
+                } else {
+                    s + (e - s) * ((h - y) / (2.0 * h)).sqrt()
+                }
+            }
+            Shape::Concave { inflection: i, end: e } => h * (i - e) / y + 2.0 * e - i,
+            Shape::Arc { start: s, end: e } => {
+                let r = e - s;
+                let sign = if s < e { -1.0 } else { 1.0 };
+                s + r + sign * (r * r - (y * r / h).powi(2)).sqrt()
+            }
+            _ => f64::NAN,
         }
     }
 
@@ -613,5 +675,37 @@ mod tests {
         }
         assert!(Shape::Triangle { a: 0.5, b: 0.5, c: 1.0 }.piecewise_linear(0.0, 1.0).is_none());
         assert!(Shape::Gaussian { mean: 0.0, sd: 1.0 }.piecewise_linear(0.0, 1.0).is_none());
+    }
+}
+
+#[cfg(test)]
+mod tsukamoto_tests {
+    use super::*;
+
+    /// Each monotonic shape's inverse gives back the degree: `h μ(z(w)) = w`.
+    #[test]
+    fn tsukamoto_inverts_the_monotonic_shapes() {
+        let shapes = [
+            Shape::Ramp { start: 0.2, end: 0.8 },
+            Shape::Ramp { start: 0.8, end: 0.2 },
+            Shape::Sigmoid { inflection: 0.5, slope: -30.0 },
+            Shape::SShape { start: 0.1, end: 0.7 },
+            Shape::ZShape { start: 0.3, end: 0.6 },
+            Shape::Concave { inflection: 0.24, end: 0.25 },
+            Shape::Concave { inflection: 0.5, end: 0.4 },
+            Shape::Arc { start: 0.0, end: 1.0 },
+            Shape::Arc { start: 1.0, end: 0.0 },
+        ];
+        for s in &shapes {
+            assert!(s.is_monotonic());
+            for h in [1.0, 0.8] {
+                for w in [0.05, 0.3, 0.5, 0.7, 0.79] {
+                    let z = s.tsukamoto(w, h);
+                    assert!((h * s.eval(z) - w).abs() < 1e-9, "{s:?} h={h} w={w}: z={z}");
+                }
+            }
+        }
+        let triangle = Shape::Triangle { a: 0.0, b: 0.5, c: 1.0 };
+        assert!(!triangle.is_monotonic() && triangle.tsukamoto(0.5, 1.0).is_nan());
     }
 }

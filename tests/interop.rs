@@ -41,6 +41,10 @@ fn cases() -> Vec<(&'static str, &'static str, String, bool)> {
         CASES.iter().map(|(a, b, c, d)| (*a, *b, c.to_string(), *d)).collect();
     v.push(("fll_unknown_variable", "a.fll", typos, false));
     v.push(("fll_rule_too_deep", "a.fll", deep, false));
+    v.push(("fll_takagi_sugeno_integrated", "a.fll", ts_centroid(), false));
+    // The type named: the term Tsukamoto cannot invert.
+    let tsukamoto = TSUKAMOTO_TRIANGLE.replace("WeightedAverage Automatic", "WeightedSum Tsukamoto");
+    v.push(("fll_tsukamoto_not_monotonic", "a.fll", tsukamoto, false));
     v
 }
 
@@ -101,7 +105,7 @@ const CASES: &[(&str, &str, &str, bool)] = &[
     ("fll_and_without_conjunction", "a.fll", ENGINE_NO_CONJUNCTION, false),
     ("fll_no_defuzzifier", "a.fll", ENGINE_NO_DEFUZZIFIER, false),
     ("fll_no_aggregation", "a.fll", ENGINE_NO_AGGREGATION, false),
-    ("fll_takagi_sugeno", "a.fll", ENGINE_HYBRID, false),
+    ("fll_weighted_automatic_mixed", "a.fll", TSUKAMOTO_TRIANGLE, false),
     ("fll_takagi_sugeno_skipped", "a.fll", ENGINE_HYBRID, true),
     ("fll_reads_skipped_output", "a.fll", ENGINE_HYBRID_READS_TS, true),
     (
@@ -249,6 +253,28 @@ RuleBlock: r
   implication: Minimum
   rule: if x is t then m is t and ts is low
   rule: if x is t then ts is high
+";
+
+/// Takagi-Sugeno terms under an integral defuzzifier (an error).
+fn ts_centroid() -> String {
+    ENGINE_HYBRID.replace(
+        "aggregation: none\n  defuzzifier: WeightedAverage TakagiSugeno",
+        "aggregation: Maximum\n  defuzzifier: Centroid",
+    )
+}
+
+/// A Tsukamoto output with a term it cannot invert (an error).
+const TSUKAMOTO_TRIANGLE: &str = "Engine: e
+InputVariable: x
+  range: 0 1
+  term: t Triangle 0 0.5 1
+OutputVariable: y
+  range: 0 1
+  defuzzifier: WeightedAverage Automatic
+  term: up Ramp 0 1
+  term: peak Triangle 0 0.5 1
+RuleBlock: r
+  rule: if x is t then y is up
 ";
 
 const ENGINE_HYBRID_READS_TS: &str = "Engine: hybrid
@@ -791,13 +817,18 @@ fn eval_fld_reports_bad_files() {
 #[test]
 fn eval_and_convert_report_import_diagnostics() {
     let dir = Scratch::new("eval_diagnostics");
-    let bad = dir.write("bad.fll", ENGINE_HYBRID);
+    let bad = dir.write("bad.fll", &ts_centroid());
     let o = fzb(["eval", &bad, "--set", "x=0.5", "--diagnostics", "short"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(err(&o).contains("error[I0401]") && err(&o).contains("bad.fll:14"), "{}", err(&o));
-    let o = fzb(["eval", &bad, "--set", "x=0.5", "--skip-takagi-sugeno", "--diagnostics", "short"]);
+    let hybrid = dir.write("hybrid.fll", ENGINE_HYBRID);
+    let o = fzb(["eval", &hybrid, "--set", "x=0.5", "--skip-takagi-sugeno", "--diagnostics", "short"]);
     assert!(o.status.success(), "{}", err(&o));
     assert!(err(&o).contains("warning[I0401]") && out(&o).contains("m = "), "{}{}", out(&o), err(&o));
+    assert!(!out(&o).contains("ts = "), "{}", out(&o));
+    // Without the option the Takagi-Sugeno output runs: (1 · 0.2 + 1 · (0.5 · 0.5 + 0.1)) / 2.
+    let o = fzb(["eval", &hybrid, "--set", "x=0.5"]);
+    assert!(o.status.success() && out(&o).contains("ts = 0.275"), "{}{}", out(&o), err(&o));
     let chained = dir.write("chained.fll", CHAINED);
     let o = fzb(["convert", &chained, &dir.path("chained.fzb"), "--diagnostics", "short"]);
     assert_eq!(o.status.code(), Some(1));
@@ -923,5 +954,76 @@ fn reference_files_mutated_never_panic() {
         for cut in (0..text.len()).step_by(97) {
             exercise(&name, &text[..cut]);
         }
+    }
+}
+
+/// A Takagi-Sugeno output beside a Mamdani one, a Tsukamoto one and a formula of the inputs.
+const SUGENO: &str = "Engine: sugeno
+InputVariable: a
+  range: 0 1
+  term: low Ramp 1 0
+  term: high Ramp 0 1
+InputVariable: b
+  range: 0 2
+OutputVariable: ts
+  range: 0 0
+  defuzzifier: WeightedAverage
+  term: flat Constant 0.5
+  term: line Linear 2 -1 0.25
+  term: curve Function a * b + x
+OutputVariable: tsuk
+  range: 0 1
+  defuzzifier: WeightedSum Automatic
+  term: up Ramp 0.2 0.8
+RuleBlock: r
+  rule: if a is low then ts is flat
+  rule: if a is high then ts is line and tsuk is up
+  rule: if a is high then ts is curve
+";
+
+#[test]
+fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
+    let p = plan("sugeno.fll", SUGENO);
+    assert_eq!(p.format_version, fzb::plan::WEIGHTED_FORMAT_VERSION);
+    insta::assert_snapshot!("interop_listing_sugeno", fzb::plan::listing(&p));
+    let json = serde_json::to_string(&p).unwrap();
+    let back = Plan::from_json(&json).expect("the plan reads back");
+    assert_eq!(serde_json::to_string(&*back).unwrap(), json);
+    let mut engine = Engine::new(back);
+    // a = 0.75, b = 2: low 0.25 (flat 0.5), high 0.75 twice: line 2·0.75 − 2 + 0.25 = −0.25,
+    // curve 0.75·2 + 0.75 = 2.25; tsuk: 0.75 · (0.2 + 0.6·0.75).
+    engine.eval(&[0.75, 2.0]).unwrap();
+    let ts = (0.25 * 0.5 + 0.75 * -0.25 + 0.75 * 2.25) / (0.25 + 0.75 + 0.75);
+    assert!((engine.outputs()[0] - ts).abs() < 1e-12, "{}", engine.outputs()[0]);
+    assert!((engine.outputs()[1] - 0.75 * (0.2 + 0.6 * 0.75)).abs() < 1e-12, "{}", engine.outputs()[1]);
+    // fzb's FLL and FCL of it read back to the same values; .fzb cannot express it.
+    let i = import("sugeno.fll", SUGENO.as_bytes(), ImportOptions::default());
+    let e = i.engine.unwrap();
+    for (name, (text, diags)) in [("a.fll", interop::to_fll(&e)), ("a.fcl", interop::to_fcl(&e, &i.sources))]
+    {
+        let wsum = diags.iter().any(|d| d.severity == Severity::Error);
+        if name == "a.fcl" {
+            assert!(wsum, "FCL has no WeightedSum: {diags:?}");
+            continue;
+        }
+        assert!(!wsum, "{name}: {diags:?}");
+        let mut again = Engine::new(plan(name, &text).validated().unwrap());
+        again.eval(&[0.75, 2.0]).unwrap();
+        assert_eq!(again.outputs(), engine.outputs(), "{name}:\n{text}");
+    }
+    let (_, diags) = interop::to_fzb(&e, &i.sources, "sugeno.fll");
+    assert!(diags.iter().any(|d| d.severity == Severity::Error && d.message.contains("Takagi-Sugeno")));
+    // Without the WeightedSum output FCL expresses it: COGS over fuzzylite's terms.
+    let text = SUGENO.replace("WeightedSum Automatic", "WeightedAverage Automatic");
+    let i = import("sugeno.fll", text.as_bytes(), ImportOptions::default());
+    let (fcl, diags) = interop::to_fcl(i.engine.as_ref().unwrap(), &i.sources);
+    assert!(diags.iter().all(|d| d.severity != Severity::Error), "{diags:?}");
+    assert!(fcl.contains("Linear 2 -1 0.25") && fcl.contains("Function ((a * b) + x)"), "{fcl}");
+    let mut a = Engine::new(plan("a.fll", &text).validated().unwrap());
+    let mut b = Engine::new(plan("a.fcl", &fcl).validated().unwrap());
+    for x in [[0.1, 0.5], [0.75, 2.0], [1.0, 0.0]] {
+        a.eval(&x).unwrap();
+        b.eval(&x).unwrap();
+        assert_eq!(a.outputs(), b.outputs(), "{x:?}\n{fcl}");
     }
 }

@@ -6,11 +6,16 @@
 //! missing directory a failure. Each suite prints its table of examples × max error; see them
 //! with `cargo test --test interop_conformance -- --nocapture --test-threads 1`.
 //!
-//! - every pyfuzzylite 8 example (Mamdani, the Mamdani outputs of hybrid engines, `terms/`)
+//! - every pyfuzzylite 8 example (Mamdani, hybrid engines with their Takagi-Sugeno outputs, `terms/`)
 //!   within 1e-6 of its `.fld`, except `terms/discrete` (its `.fll` rounds the points to 3
 //!   decimals; the reference README measures 7.6e-5): 1e-4;
 //! - every fuzzylite 6 C++ example within 1e-6 under `Compat::Fuzzylite6`; without it the table
 //!   shows how far fuzzylite 8's semantics are from those vectors;
+//! - every fuzzylite 6 Takagi-Sugeno and Tsukamoto example (`fuzzylite-sugeno/`, 22 engines)
+//!   within 1e-6 under `Compat::Fuzzylite6`. `tsukamoto.fld` (README caveat: not fuzzylite 6.0's
+//!   own inverses beyond `Ramp`) is matched in every column: fzb inverts monotonic terms with the
+//!   closed forms of fuzzylite 7 and pyfuzzylite 8, which agree with that file; fzb's own FLL
+//!   and FCL of each (round trips) within 1e-6 too;
 //! - every jFuzzyLogic FCL file parses; those fzb supports import; `tests/tipper.fcl` matches
 //!   `tipper.txt` within 1e-3, the `junit_*` tables of memberships and of `junit_tipper` exactly
 //!   (as jFuzzyLogic's tests compare them: round(100 x)).
@@ -83,6 +88,7 @@ fn max_errors(plan: Plan, table: &fld::Table) -> Vec<(String, f64)> {
             let (a, b) = (engine.outputs()[k], row[*c]);
             let e = match (a.is_nan(), b.is_nan()) {
                 (true, true) => 0.0,
+                (false, false) if a == b => 0.0, // equal infinities too
                 (false, false) => (a - b).abs(),
                 _ => f64::INFINITY,
             };
@@ -142,7 +148,7 @@ fn print_table(title: &str, rows: &[Row]) {
 }
 
 fn run_fll(dir: &Path, base: &Path, compat: Compat, tolerance: impl Fn(&str) -> Option<f64>) -> Vec<Row> {
-    let options = ImportOptions { compat, skip_takagi_sugeno: true };
+    let options = ImportOptions { compat, skip_takagi_sugeno: false };
     files(dir, "fll")
         .into_iter()
         .map(|fll_path| {
@@ -313,4 +319,58 @@ fn fuzzylite_fcl_exports_parse_and_evaluate() {
     print_table("fuzzylite 6's FCL exports vs the C++ .fld (informational)", &rows);
     assert_eq!(rows.len(), 11);
     let _ = SourceMap::new();
+}
+
+#[test]
+fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
+    let Some(r) = reference() else { return };
+    let base = r.join("fuzzylite-sugeno/examples");
+    let options = ImportOptions { compat: Compat::Fuzzylite6, skip_takagi_sugeno: false };
+    let row = |path: &Path, example: String| {
+        let plan = plan_of(path, &options).unwrap_or_else(|e| panic!("{example} imports:\n{e}"));
+        let table = read_table(&path.with_extension("fld"));
+        Row { tolerance: Some(1e-6), compat: "fuzzylite6", errors: max_errors(plan, &table), example }
+    };
+    let example =
+        |path: &Path| path.strip_prefix(&base).unwrap().with_extension("").to_string_lossy().into_owned();
+    let mut rows: Vec<Row> = files(&base, "fll").iter().map(|p| row(p, example(p))).collect();
+    assert_eq!(rows.len(), 22, "the 22 Takagi-Sugeno and Tsukamoto engines");
+    // fuzzylite 6's FCL exports of the same engines: weighted defuzzifiers sample nothing, so
+    // FCL's semantics (jFuzzyLogic's sampling) do not apply and the same tolerance holds.
+    rows.extend(files(&base, "fcl").iter().map(|p| row(p, format!("{}.fcl", example(p)))));
+    assert_eq!(rows.len(), 44, "an FCL export beside every FLL file");
+    // Round trips: fzb's own FLL and FCL of each engine evaluate like the engine.
+    for fll_path in files(&base, "fll") {
+        let example = example(&fll_path);
+        let bytes = std::fs::read(&fll_path).unwrap();
+        let imported = interop::import(&example, &bytes, Format::Fll, &options);
+        let engine = imported.engine.expect("imports");
+        let table = read_table(&fll_path.with_extension("fld"));
+        for (format, (text, diags)) in [
+            (Format::Fll, interop::to_fll(&engine)),
+            (Format::Fcl, interop::to_fcl(&engine, &imported.sources)),
+        ] {
+            assert!(diags.iter().all(|d| d.severity != Severity::Error), "{example} → {}", format.name());
+            let again = interop::import("again", text.as_bytes(), format, &options);
+            let Some(e) = &again.engine else {
+                panic!(
+                    "{example} → {}:\n{}",
+                    format.name(),
+                    fzb::render::short(&again.diagnostics, &again.sources)
+                )
+            };
+            let plan = interop::to_plan(e, &again.sources, "engine");
+            let example = format!("{example} → fzb's {}", format.name());
+            rows.push(Row {
+                tolerance: Some(1e-6),
+                compat: "fuzzylite6",
+                errors: max_errors(plan, &table),
+                example,
+            });
+        }
+    }
+    assert_eq!(rows.len(), 88, "and two round trips each");
+    print_table("fuzzylite 6 Takagi-Sugeno and Tsukamoto examples (FLL, then FCL) vs their .fld", &rows);
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
+    assert!(failed.is_empty(), "beyond tolerance: {failed:?}");
 }

@@ -187,7 +187,7 @@ codes! {
         MissingOperator = "I0302": "missing-operator":
             "a rule or output needs an operator the engine does not give",
         RepeatedSetting = "I0303": "repeated-setting": "setting given twice (the last one wins)",
-        TakagiSugeno = "I0401": "takagi-sugeno": "Takagi-Sugeno terms and defuzzifiers are not supported",
+        TakagiSugeno = "I0401": "takagi-sugeno": "a Takagi-Sugeno or Tsukamoto output that cannot be read as written, or is left out",
         Unsupported = "I0402": "unsupported": "feature not supported by fzb's importer",
         Inexpressible = "I0501": "inexpressible": "the target format cannot express this",
         Approximate = "I0502": "approximate": "the target format expresses this only approximately",

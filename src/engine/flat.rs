@@ -6,7 +6,9 @@
 //! aggregated degree so far (chaining); a fired rule adds one activation (term, degree after
 //! the consequent's hedges, the block's implication) per consequent; each output's fuzzy set is
 //! the aggregation, in order, of its activations; then each output is defuzzified on its grid and
-//! its `lock-previous`, `default` and `lock-range` applied. `Compat::Fuzzylite6` switches the
+//! its `lock-previous`, `default` and `lock-range` applied — weighted defuzzifiers (Takagi-Sugeno
+//! and Tsukamoto outputs) read activation degrees instead of a set: the weighted mean (or sum)
+//! of each activated term's value, a closed form. `Compat::Fuzzylite6` switches the
 //! firing threshold and the defuzzifiers to fuzzylite 6's definitions.
 //!
 //! Exactness of the shortcuts (both give the same bits as the plain definition): under `max`
@@ -17,9 +19,10 @@
 
 use super::sets::{self, MAX_MIXED};
 use super::{Engine, EvalError, Fast, eval_program, fast_form};
+use crate::math::Leaf;
 use crate::membership::Shape;
 use crate::operators::{SNorm, TNorm};
-use crate::plan::{Activation, Comparator, Compat, Flat, FlatDefuzzifier, Plan};
+use crate::plan::{Activation, Comparator, Compat, Flat, FlatDefuzzifier, Plan, Weighted};
 
 /// fuzzylite 6's tolerance for comparing degrees (`fuzzylite::macheps`).
 const MACHEPS: f64 = 1e-6;
@@ -395,12 +398,16 @@ impl Engine {
             return; // fuzzylite 6's `Rule::trigger`
         }
         let rule = &self.plan.rulesets[r].rules[k];
+        // fuzzylite 6's `Consequent::modify` hedges one degree in place: each conclusion's
+        // hedges apply on top of the hedges of the conclusions before it.
+        let mut carried = a;
         for c in &rule.consequents {
             let out = c.slot as usize;
-            let mut d = a;
+            let mut d = if compat == Compat::Fuzzylite6 { carried } else { a };
             for h in c.hedges.iter().rev() {
                 d = h.apply(d);
             }
+            carried = d;
             if compat == Compat::Fuzzylite8 {
                 // pyfuzzylite's `Activated.degree`: nan → 0, -inf → 0, inf → 1.
                 d = if d.is_nan() || d == f64::NEG_INFINITY {
@@ -432,6 +439,10 @@ impl Engine {
         let fo = st.flat.outputs[k];
         let v = self.plan.outputs[k];
         let var = self.plan.var(v);
+        if let Some(kind) = fo.defuzzifier.weighted() {
+            let average = matches!(fo.defuzzifier, FlatDefuzzifier::WeightedAverage(_));
+            return self.weighted(st, k, kind, average);
+        }
         if fo.defuzzifier == FlatDefuzzifier::Singletons {
             let (mut s0, mut s1) = (0.0, 0.0);
             for (i, t) in self.plan.terms_of(v).iter().enumerate() {
@@ -486,6 +497,61 @@ impl Engine {
 }
 
 impl Engine {
+    /// fuzzylite's `WeightedAverage` (`average`) or `WeightedSum` of output `k`: over its
+    /// activated terms — one per term with its aggregated degree when the output aggregates,
+    /// else each activation — `Σ w z` (divided by `Σ w`), `z` the term's value at degree `w`.
+    fn weighted(&self, st: &FlatState, k: usize, kind: Weighted, average: bool) -> f64 {
+        if st.acts[k].is_empty() {
+            return f64::NAN;
+        }
+        let (mut sw, mut swz) = (0.0, 0.0);
+        let mut add = |term: u32, w: f64| {
+            sw += w;
+            swz += w * self.term_value(term, w, kind);
+        };
+        if st.flat.outputs[k].aggregation.is_some() {
+            let var = self.plan.var(self.plan.outputs[k]);
+            let first = var.first_term as usize;
+            for t in first..first + var.term_count as usize {
+                if st.seen[t] {
+                    add(t as u32, self.mu[t]);
+                }
+            }
+        } else {
+            for a in &st.acts[k] {
+                add(a.term, a.degree);
+            }
+        }
+        if average { swz / sw } else { swz }
+    }
+
+    /// The value `z` a weighted defuzzifier takes for `term` activated to degree `w`.
+    fn term_value(&self, term: u32, w: f64, kind: Weighted) -> f64 {
+        let t = &self.plan.terms[term as usize];
+        if kind == Weighted::Tsukamoto {
+            return t.shape.tsukamoto(w, t.height);
+        }
+        match &t.shape {
+            Shape::Constant { value } => *value,
+            Shape::Linear { coefficients } => {
+                let inputs = &self.plan.inputs;
+                let mut z: f64 =
+                    coefficients.iter().zip(inputs).map(|(c, v)| c * self.values[*v as usize]).sum();
+                if coefficients.len() > inputs.len() {
+                    z += coefficients[coefficients.len() - 1];
+                }
+                z
+            }
+            Shape::Function { expr } => expr.eval(&|l| match l {
+                Leaf::X => w,
+                Leaf::Var(v) => self.values[v as usize],
+                Leaf::Priority(_) => f64::NAN,
+            }),
+            // fuzzylite: any other term's membership at the degree.
+            _ => t.membership(w),
+        }
+    }
+
     /// The centroid's sums in closed form (`sets::envelope_mixed`), where that is exact: `max`
     /// aggregation, `min` or `product` implications, degrees in `[0, 1]`, piecewise-linear terms,
     /// and a universe not so far from 0 that prefix sums would lose digits.

@@ -90,22 +90,31 @@ fn lex(text: &str, base: usize) -> Result<Vec<(Tok, Range<usize>)>, ExprError> {
     Ok(out)
 }
 
-struct Parser {
+struct Parser<'v> {
     toks: Vec<(Tok, Range<usize>)>,
     pos: usize,
     end: usize,
     depth: usize,
     case_insensitive: bool,
+    /// Names a formula may read besides `x`: `Leaf::Var(i)` is `variables[i]`.
+    variables: &'v [String],
 }
 
 /// Parses a formula starting at byte `base` of its file. `case_insensitive` for FCL (jFuzzyLogic
 /// writes `SIN`, `EXP`).
-pub(super) fn parse(text: &str, base: usize, case_insensitive: bool) -> Result<MathExpr, ExprError> {
+/// The formula may also read `variables` (the terms of Takagi-Sugeno outputs: `Leaf::Var(i)` is
+/// `variables[i]`, the engine's inputs then its outputs); with none it reads only `x`.
+pub(super) fn parse_reading(
+    text: &str,
+    base: usize,
+    case_insensitive: bool,
+    variables: &[String],
+) -> Result<MathExpr, ExprError> {
     let toks = lex(text, base)?;
     if toks.is_empty() {
         return Err(("expected a formula".into(), base..base + text.len()));
     }
-    let mut p = Parser { toks, pos: 0, end: base + text.len(), depth: 0, case_insensitive };
+    let mut p = Parser { toks, pos: 0, end: base + text.len(), depth: 0, case_insensitive, variables };
     let e = p.sum()?;
     match p.toks.get(p.pos) {
         None => Ok(e),
@@ -113,7 +122,7 @@ pub(super) fn parse(text: &str, base: usize, case_insensitive: bool) -> Result<M
     }
 }
 
-impl Parser {
+impl Parser<'_> {
     fn peek(&self) -> Option<&Tok> {
         self.toks.get(self.pos).map(|t| &t.0)
     }
@@ -220,7 +229,13 @@ impl Parser {
                     "x" => Ok(MathExpr::Leaf(Leaf::X)),
                     "pi" => Ok(MathExpr::Const(std::f64::consts::PI)),
                     "e" => Ok(MathExpr::Const(std::f64::consts::E)),
-                    _ => Err((format!("`{name}` is not `x`: function terms in fzb read only `x`"), range)),
+                    _ => match self.variables.iter().position(|v| *v == name) {
+                        Some(i) => Ok(MathExpr::Leaf(Leaf::Var(i as u32))),
+                        None if self.variables.is_empty() => {
+                            Err((format!("`{name}` is not `x`: function terms in fzb read only `x`"), range))
+                        }
+                        None => Err((format!("`{name}` is not `x` nor a variable of the engine"), range)),
+                    },
                 }
             }
             _ => Err(("expected a number, `x` or `(`".into(), range)),
@@ -323,6 +338,12 @@ fn call(name: &str, mut args: Vec<MathExpr>) -> Result<MathExpr, String> {
 
 /// A formula as fuzzylite and `.fzb` both read it (fully parenthesised binary operations).
 pub(super) fn to_text(e: &MathExpr) -> String {
+    to_text_reading(e, &[])
+}
+
+/// [`to_text`] of a formula that may read `variables` (`Leaf::Var(i)` is `variables[i]`).
+pub(super) fn to_text_reading(e: &MathExpr, variables: &[String]) -> String {
+    let to_text = |e: &MathExpr| to_text_reading(e, variables);
     match e {
         MathExpr::Const(x) => {
             if *x == std::f64::consts::PI {
@@ -335,6 +356,7 @@ pub(super) fn to_text(e: &MathExpr) -> String {
                 format!("{x:?}")
             }
         }
+        MathExpr::Leaf(Leaf::Var(i)) => variables.get(*i as usize).cloned().unwrap_or_else(|| "x".into()),
         MathExpr::Leaf(_) => "x".into(),
         MathExpr::Neg(a) => format!("(-{})", to_text(a)),
         MathExpr::Binary(op, a, b) => {
@@ -359,9 +381,31 @@ pub(super) fn to_text(e: &MathExpr) -> String {
     }
 }
 
+/// Renumbers the `Leaf::Var`s of `e` (`None`: the variable is gone, the leaf is kept).
+pub(super) fn renumber(e: &mut MathExpr, f: &mut dyn FnMut(u32) -> Option<u32>) {
+    match e {
+        MathExpr::Leaf(Leaf::Var(v)) => {
+            if let Some(n) = f(*v) {
+                *v = n;
+            }
+        }
+        MathExpr::Const(_) | MathExpr::Leaf(_) => {}
+        MathExpr::Neg(a) => renumber(a, f),
+        MathExpr::Binary(_, a, b) => {
+            renumber(a, f);
+            renumber(b, f);
+        }
+        MathExpr::Call(_, args) => args.iter_mut().for_each(|a| renumber(a, f)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn parse(text: &str, base: usize, case_insensitive: bool) -> Result<MathExpr, ExprError> {
+        parse_reading(text, base, case_insensitive, &[])
+    }
 
     fn eval(text: &str, x: f64) -> f64 {
         parse(text, 0, false).unwrap().eval(&|_| x)

@@ -19,7 +19,7 @@ use super::write::{at, engine_span, num};
 use crate::diagnostic::{Diagnostic, Severity};
 use crate::membership::Shape;
 use crate::operators::{SNorm, TNorm};
-use crate::plan::{Activation, Compat, FlatDefuzzifier};
+use crate::plan::{Activation, Compat, FlatDefuzzifier, Weighted};
 use crate::source::{SourceMap, Span};
 
 /// fzb's name of a shape and its arguments, or why fzb's checker would refuse it (the rules of
@@ -44,6 +44,14 @@ fn shape(s: &Shape) -> Result<String, String> {
             kind.check(&p).map_err(|e| format!("`{}` is invalid ({})", kind.name, e.message))?;
             Ok(format!("{}({})", kind.name, args(&p)))
         }
+    }
+}
+
+/// What a weighted defuzzifier makes of a system, for messages.
+pub(super) fn weighted_system(kind: Weighted) -> &'static str {
+    match kind {
+        Weighted::TakagiSugeno => "Takagi-Sugeno",
+        Weighted::Tsukamoto => "Tsukamoto",
     }
 }
 
@@ -263,6 +271,19 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: COGS (center of gravity of singletons) has no .fzb defuzzifier", o.var.name),
             );
         }
+        if let Some(kind) = d.kind.weighted() {
+            err(
+                &mut diags,
+                o.var.span,
+                format!(
+                    "`{}`: .fzb has no {} outputs (`{} {}`)",
+                    o.var.name,
+                    weighted_system(kind),
+                    d.kind.name(),
+                    kind.name()
+                ),
+            );
+        }
         let fzb_default = 0f64.clamp(min, max);
         if o.default != fzb_default {
             let _ = writeln!(
@@ -342,7 +363,10 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
         let _ = writeln!(w, "    inputs {};", reads.join(", "));
         let _ = writeln!(w, "    outputs {};", outputs.join(", "));
         let defuzzifier = match first.defuzzifier.kind {
-            FlatDefuzzifier::Centroid | FlatDefuzzifier::Singletons => "centroid",
+            FlatDefuzzifier::Centroid
+            | FlatDefuzzifier::Singletons
+            | FlatDefuzzifier::WeightedAverage(_)
+            | FlatDefuzzifier::WeightedSum(_) => "centroid",
             FlatDefuzzifier::Bisector => {
                 warn(
                     &mut diags,

@@ -30,7 +30,8 @@ pub(super) fn location(sources: &SourceMap, span: Option<Span>) -> String {
 /// The grid an output's defuzzifier samples.
 pub(super) fn grid(o: &Output) -> Grid {
     let (min, max) = (o.var.min, o.var.max);
-    let n = o.defuzzifier.resolution.max(2);
+    // Weighted defuzzifiers read degrees, not samples: two points suffice.
+    let n = if o.defuzzifier.kind.integrates() { o.defuzzifier.resolution.max(2) } else { 2 };
     let kind = match o.defuzzifier.sampling {
         Sampling::Midpoint => GridKind::Midpoints,
         Sampling::Left => GridKind::Left,
@@ -46,7 +47,9 @@ fn spec_defuzzifier(d: FlatDefuzzifier) -> Defuzzifier {
         FlatDefuzzifier::MeanOfMaximum => Defuzzifier::MeanOfMaximum,
         FlatDefuzzifier::SmallestOfMaximum => Defuzzifier::SmallestOfMaximum,
         FlatDefuzzifier::LargestOfMaximum => Defuzzifier::LargestOfMaximum,
-        FlatDefuzzifier::Singletons => Defuzzifier::WeightedAverage,
+        FlatDefuzzifier::Singletons
+        | FlatDefuzzifier::WeightedAverage(_)
+        | FlatDefuzzifier::WeightedSum(_) => Defuzzifier::WeightedAverage,
     }
 }
 
@@ -191,6 +194,7 @@ pub(super) fn lower(engine: &Engine, sources: &SourceMap, fallback_name: &str) -
             })
             .collect(),
     });
+    plan.format_version = plan.needed_format();
     plan
 }
 

@@ -13,7 +13,6 @@ use super::ir::*;
 use super::text::{did_you_mean, number};
 use crate::diagnostic::Diagnostics;
 use crate::operators::Hedge;
-use crate::plan::FlatDefuzzifier;
 use crate::source::{FileId, Span};
 
 const MAX_DEPTH: usize = 64;
@@ -370,10 +369,8 @@ pub(super) fn check_operators(rule: &Rule, block: &RuleBlock, engine: &Engine, d
     if block.disjunction.is_none() && rule.antecedent.uses(false) {
         missing("`or`", "disjunction", "Maximum");
     }
-    let integrates = rule
-        .consequents
-        .iter()
-        .any(|c| engine.outputs[c.output as usize].defuzzifier.kind != FlatDefuzzifier::Singletons);
+    let integrates =
+        rule.consequents.iter().any(|c| engine.outputs[c.output as usize].defuzzifier.kind.integrates());
     if block.implication.is_none() && integrates {
         missing("a Mamdani output", "implication", "Minimum");
     }
@@ -388,7 +385,7 @@ pub(super) fn check_engine(engine: &Engine, diags: &mut Diagnostics) {
             .flat_map(|b| &b.rules)
             .flat_map(|r| &r.consequents)
             .any(|c| c.output as usize == i);
-        if concluded && o.aggregation.is_none() && o.defuzzifier.kind != FlatDefuzzifier::Singletons {
+        if concluded && o.aggregation.is_none() && o.defuzzifier.kind.integrates() {
             if let Some(span) = o.var.span {
                 let mut d = C::MissingOperator.error(
                     format!(

@@ -93,7 +93,7 @@ pub(crate) fn breakpoints(shape: &Shape) -> Vec<f64> {
         Shape::SigmoidDifference { left, right, .. } | Shape::SigmoidProduct { left, right, .. } => {
             vec![left, right]
         }
-        Shape::Function { .. } => vec![],
+        Shape::Function { .. } | Shape::Constant { .. } | Shape::Linear { .. } => vec![],
     }
 }
 

@@ -169,8 +169,8 @@ pub struct FlatOutput {
     pub lock_previous: bool,
 }
 
-/// fuzzylite's integral defuzzifiers (on the output's grid) and FCL's center of gravity for
-/// singletons.
+/// fuzzylite's integral defuzzifiers (on the output's grid), FCL's center of gravity for
+/// singletons, and fuzzylite's weighted defuzzifiers of Takagi-Sugeno and Tsukamoto outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FlatDefuzzifier {
@@ -182,6 +182,32 @@ pub enum FlatDefuzzifier {
     /// FCL `COGS`: `Σ x_t A_t / Σ A_t` over singleton terms at `x_t`, `A_t` the aggregated
     /// degree of the term.
     Singletons,
+    /// fuzzylite's `WeightedAverage`: `Σ w z / Σ w` over the activated terms (grouped per term
+    /// by the aggregation when there is one), `w` the degree and `z` the term's value at `w`.
+    WeightedAverage(Weighted),
+    /// fuzzylite's `WeightedSum`: `Σ w z`.
+    WeightedSum(Weighted),
+}
+
+/// What a weighted defuzzifier takes as a term's value `z` at degree `w` (fuzzylite's type;
+/// `Automatic` is resolved from the terms when the engine is read).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Weighted {
+    /// The term's value (`Constant`, `Linear`, `Function` of the inputs and of `x` = `w`).
+    TakagiSugeno,
+    /// The monotonic term inverted at `w`: the `z` where its membership is `w`.
+    Tsukamoto,
+}
+
+impl Weighted {
+    /// The FLL name of the type.
+    pub fn name(self) -> &'static str {
+        match self {
+            Weighted::TakagiSugeno => "TakagiSugeno",
+            Weighted::Tsukamoto => "Tsukamoto",
+        }
+    }
 }
 
 impl FlatDefuzzifier {
@@ -194,6 +220,26 @@ impl FlatDefuzzifier {
             FlatDefuzzifier::SmallestOfMaximum => "SmallestOfMaximum",
             FlatDefuzzifier::LargestOfMaximum => "LargestOfMaximum",
             FlatDefuzzifier::Singletons => "COGS",
+            FlatDefuzzifier::WeightedAverage(_) => "WeightedAverage",
+            FlatDefuzzifier::WeightedSum(_) => "WeightedSum",
+        }
+    }
+
+    /// Whether it integrates the aggregated fuzzy set on the grid (else it reads degrees).
+    pub fn integrates(self) -> bool {
+        !matches!(
+            self,
+            FlatDefuzzifier::Singletons
+                | FlatDefuzzifier::WeightedAverage(_)
+                | FlatDefuzzifier::WeightedSum(_)
+        )
+    }
+
+    /// The weighted type, for `WeightedAverage` and `WeightedSum`.
+    pub fn weighted(self) -> Option<Weighted> {
+        match self {
+            FlatDefuzzifier::WeightedAverage(w) | FlatDefuzzifier::WeightedSum(w) => Some(w),
+            _ => None,
         }
     }
 }
@@ -246,8 +292,7 @@ impl Flat {
             }
         }
         for (o, &var) in self.outputs.iter().zip(&plan.outputs) {
-            let integrates = o.defuzzifier != FlatDefuzzifier::Singletons;
-            if integrates && o.aggregation.is_none() {
+            if o.defuzzifier.integrates() && o.aggregation.is_none() {
                 return Err(format!("output {var} has no aggregation to integrate"));
             }
         }

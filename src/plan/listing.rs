@@ -111,7 +111,11 @@ pub fn listing(plan: &Plan) -> String {
         let _ = writeln!(w, "  @ {}", plan.spans.variables[i]);
         for (k, t) in plan.terms_of(i as u32).iter().enumerate() {
             let id = v.first_term as usize + k;
-            let _ = write!(w, "    t{id} {} = {}", t.name, shape(&t.shape));
+            let text = match &t.shape {
+                Shape::Function { expr: e } => format!("function({})", expr(plan, e)),
+                other => shape(other),
+            };
+            let _ = write!(w, "    t{id} {} = {text}", t.name);
             if t.height != 1.0 {
                 let _ = write!(w, " height {}", num(t.height));
             }
@@ -238,7 +242,10 @@ fn flat_section(w: &mut String, plan: &Plan, flat: &Flat) {
             w,
             "  output {} {} aggregation {} default {} lock_range {} lock_previous {} enabled {}",
             plan.var(*v).name,
-            o.defuzzifier.name(),
+            match o.defuzzifier.weighted() {
+                Some(kind) => format!("{} {}", o.defuzzifier.name(), kind.name()),
+                None => o.defuzzifier.name().to_string(),
+            },
             o.aggregation.map_or("none", |a| a.keyword()),
             if o.default.is_nan() { "nan".to_string() } else { num(o.default) },
             o.lock_range,

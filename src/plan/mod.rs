@@ -22,7 +22,9 @@ mod listing;
 mod valid;
 
 pub use compile::{DEFAULT_RESOLUTION, Overrides, compile, compile_named, compile_with};
-pub use flat::{Activation, Block, Comparator, Compat, Flat, FlatDefuzzifier, FlatInput, FlatOutput};
+pub use flat::{
+    Activation, Block, Comparator, Compat, Flat, FlatDefuzzifier, FlatInput, FlatOutput, Weighted,
+};
 pub use listing::listing;
 pub(crate) use listing::{num as listing_num, shape as listing_shape};
 pub use valid::ValidPlan;
@@ -45,8 +47,14 @@ pub const FLAT_FORMAT_VERSION: u32 = 2;
 /// rule refuses the plan instead.
 pub const HIGHEST_FORMAT_VERSION: u32 = 3;
 
+/// The format of flat plans with a Takagi-Sugeno or Tsukamoto output (a weighted defuzzifier,
+/// `constant`/`linear` terms, functions of the engine's variables): format 2 plus those, so that
+/// an fzb which cannot run them refuses the plan instead.
+pub const WEIGHTED_FORMAT_VERSION: u32 = 4;
+
 /// Every plan format this fzb reads.
-pub const READABLE_FORMATS: [u32; 3] = [FORMAT_VERSION, FLAT_FORMAT_VERSION, HIGHEST_FORMAT_VERSION];
+pub const READABLE_FORMATS: [u32; 4] =
+    [FORMAT_VERSION, FLAT_FORMAT_VERSION, HIGHEST_FORMAT_VERSION, WEIGHTED_FORMAT_VERSION];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
@@ -354,10 +362,22 @@ impl Plan {
         }
     }
 
+    /// Whether variable `var` is an output of a flat plan with a weighted defuzzifier (a
+    /// Takagi-Sugeno or Tsukamoto output: its terms are not sampled and its range may be a point).
+    pub fn weighted_output(&self, var: u32) -> bool {
+        let Some(flat) = &self.flat else { return false };
+        let k = self.outputs.iter().position(|v| *v == var);
+        k.and_then(|k| flat.outputs.get(k)).is_some_and(|o| o.defuzzifier.weighted().is_some())
+    }
+
     /// The format the plan's contents need: flat, with a `highest` ruleset, or the first.
     pub fn needed_format(&self) -> u32 {
-        if self.flat.is_some() {
-            FLAT_FORMAT_VERSION
+        if let Some(flat) = &self.flat {
+            if flat.outputs.iter().any(|o| o.defuzzifier.weighted().is_some()) {
+                WEIGHTED_FORMAT_VERSION
+            } else {
+                FLAT_FORMAT_VERSION
+            }
         } else if self.rulesets.iter().any(|r| r.operators.activation == RuleActivation::Highest) {
             HIGHEST_FORMAT_VERSION
         } else {
@@ -387,12 +407,14 @@ impl Plan {
         for (i, v) in self.variables.iter().enumerate() {
             if v.first_term != next_term
                 || v.first_term as u64 + v.term_count as u64 > nt as u64
-                || v.term_count == 0
+                || (v.term_count == 0 && (self.flat.is_none() || v.role != Role::Input))
             {
                 return bad(&format!("terms of variable {i}"));
             }
             next_term += v.term_count;
-            if v.min >= v.max || v.min.is_nan() || !v.min.is_finite() || !v.max.is_finite() {
+            // A weighted output reads no grid: fuzzylite lets its range be one point.
+            let empty = v.min > v.max || (v.min == v.max && !self.weighted_output(i as u32));
+            if empty || v.min.is_nan() || !v.min.is_finite() || !v.max.is_finite() {
                 return bad(&format!("universe of variable {i}"));
             }
             if let Some(o) = &v.output {

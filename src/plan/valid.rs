@@ -10,7 +10,7 @@
 //! sample above 1 or an infinite moment cannot reach the engine). A plan is wrapped in a
 //! [`ValidPlan`] only by [`Plan::validated`] or [`Plan::from_json`].
 
-use super::{BehaviorKind, Plan, Purpose, Target, Term};
+use super::{BehaviorKind, Plan, Purpose, Target, Term, Weighted};
 use crate::limits::{self, MAX_PLAN_SAMPLES};
 use crate::math::Leaf;
 use crate::membership::Shape;
@@ -105,7 +105,7 @@ pub(super) fn numbers(plan: &Plan) -> Result<(), String> {
         let g = o.grid;
         let last = g.point(g.n as usize - 1);
         let finite = g.min.is_finite() && g.max.is_finite() && last.is_finite() && o.default.is_finite();
-        if !finite || g.min >= g.max {
+        if !finite || g.min > g.max || (g.min == g.max && !plan.weighted_output(i as u32)) {
             return Err(format!("grid of variable {i}"));
         }
         if !(v.min..=v.max).contains(&o.default) {
@@ -117,9 +117,17 @@ pub(super) fn numbers(plan: &Plan) -> Result<(), String> {
             return Err(format!("height of term {i}"));
         }
         // Imported (flat) plans keep fuzzylite's terms, whose parameters may be infinite.
-        let shape_fits = match plan.flat {
-            None => shape_ok(&t.shape) && fzb_rules_hold(&t.shape),
-            Some(_) => reads_only_x(&t.shape),
+        let shape_fits = match &plan.flat {
+            None => shape_ok(&t.shape) && fzb_rules_hold(&t.shape) && !sugeno_only(&t.shape),
+            Some(flat) => {
+                let k = plan.outputs.iter().position(|v| *v == t.var);
+                let weighted = k.and_then(|k| flat.outputs[k].defuzzifier.weighted());
+                match weighted {
+                    None => reads_only_x(&t.shape) && !sugeno_only(&t.shape),
+                    Some(Weighted::TakagiSugeno) => takagi_sugeno_term(plan, &t.shape),
+                    Some(Weighted::Tsukamoto) => t.shape.is_monotonic(),
+                }
+            }
         };
         if !shape_fits {
             return Err(format!("shape of term {i}"));
@@ -165,6 +173,32 @@ fn reads_only_x(shape: &Shape) -> bool {
             leaves.iter().all(|l| *l == Leaf::X)
         }
         _ => true,
+    }
+}
+
+/// `constant` and `linear` terms exist only as the terms of Takagi-Sugeno outputs.
+fn sugeno_only(shape: &Shape) -> bool {
+    matches!(shape, Shape::Constant { .. } | Shape::Linear { .. })
+}
+
+/// A term of a Takagi-Sugeno output: a constant, linear coefficients (finite, at most one more
+/// than inputs), or a function of `x` and the plan's variables.
+fn takagi_sugeno_term(plan: &Plan, shape: &Shape) -> bool {
+    match shape {
+        Shape::Constant { value } => value.is_finite(),
+        Shape::Linear { coefficients } => {
+            coefficients.len() <= plan.inputs.len() + 1 && coefficients.iter().all(|c| c.is_finite())
+        }
+        Shape::Function { expr } => {
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            leaves.iter().all(|l| match l {
+                Leaf::X => true,
+                Leaf::Var(v) => (*v as usize) < plan.variables.len(),
+                Leaf::Priority(_) => false,
+            })
+        }
+        _ => false,
     }
 }
 

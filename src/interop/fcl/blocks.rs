@@ -97,7 +97,8 @@ impl<'t> Parser<'t, '_> {
         let end = self.toks[self.pos - 1].1.end;
         self.semi();
         let (lo, hi) = (lo?, hi?);
-        if lo >= hi || !lo.is_finite() || !hi.is_finite() {
+        // One point is checked by `variable`: weighted outputs (fuzzylite's Sugeno exports) may.
+        if lo > hi || !lo.is_finite() || !hi.is_finite() {
             self.error(
                 C::BadRange,
                 format!("range ({lo} .. {hi}) is empty or not finite"),
@@ -250,9 +251,20 @@ impl<'t> Parser<'t, '_> {
                         self.semi();
                     } else if let (true, Some(x)) = (ok, self.number()) {
                         decl.default = Some(x);
+                        // fuzzylite writes `DEFAULT := VALUE | NC;` for a default and
+                        // lock-previous.
+                        if self.peek() == Some(&Tok::Other("|")) {
+                            self.pos += 1;
+                            if self.at_kw("NC") {
+                                self.pos += 1;
+                                decl.lock_previous = true;
+                            } else {
+                                self.expected("`NC` after `|`");
+                            }
+                        }
                         self.semi();
                     } else {
-                        self.expected("`DEFAULT := VALUE;` or `DEFAULT := NC;`");
+                        self.expected("`DEFAULT := VALUE;`, `DEFAULT := NC;` or `DEFAULT := VALUE | NC;`");
                         self.recover();
                     }
                 }

@@ -2,6 +2,19 @@
 
 use super::*;
 
+/// A Takagi-Sugeno term: a constant, linear, or a function reading the engine's variables.
+fn reads_variables(shape: &Shape) -> bool {
+    match shape {
+        Shape::Constant { .. } | Shape::Linear { .. } => true,
+        Shape::Function { expr } => {
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            leaves.iter().any(|l| *l != Leaf::X)
+        }
+        _ => false,
+    }
+}
+
 impl<'t> Parser<'t, '_> {
     pub(super) fn engine(&mut self) -> Engine {
         let mut engine = Engine {
@@ -14,6 +27,8 @@ impl<'t> Parser<'t, '_> {
         };
         let inputs = std::mem::take(&mut self.inputs);
         let outputs = std::mem::take(&mut self.outputs);
+        // What output functions read, by declaration order (renumbered once some are left out).
+        let declared: Vec<String> = inputs.iter().chain(&outputs).map(|d| d.name.clone()).collect();
         let used = |name: &str| {
             self.blocks
                 .iter()
@@ -26,6 +41,14 @@ impl<'t> Parser<'t, '_> {
             if *skip {
                 self.left_out(d, "FUZZIFY");
             } else if let Some(v) = self.variable(d, false) {
+                if let Some(t) = v.terms.iter().find(|t| reads_variables(&t.shape)) {
+                    let at = t.span.unwrap_or_else(|| self.span(d.span.clone()));
+                    let message = format!(
+                        "`{}` of input `{}` is a Takagi-Sugeno term; only outputs have them",
+                        t.name, v.name
+                    );
+                    self.diags.push(C::Unsupported.error(message, at, "an input's term"));
+                }
                 engine.inputs.push(v);
             }
         }
@@ -59,17 +82,8 @@ impl<'t> Parser<'t, '_> {
                     (FlatDefuzzifier::Centroid, None)
                 }
             };
-            if kind == FlatDefuzzifier::Singletons {
-                if let Some(t) = var.terms.iter().find(|t| !matches!(t.shape, Shape::Singleton { .. })) {
-                    let at = t.span.unwrap_or_else(|| self.span(method_at.clone().unwrap_or(0..0)));
-                    let d = C::Unsupported.error(
-                        format!("COGS defuzzifies singleton terms; `{}` is not one", t.name),
-                        at,
-                        "not a singleton",
-                    );
-                    self.diags.push(d);
-                }
-            }
+            let mut var = var;
+            let kind = self.weighted_cogs(&mut var, kind, method_at);
             engine.outputs.push(Output {
                 var,
                 aggregation: None,
@@ -128,10 +142,92 @@ impl<'t> Parser<'t, '_> {
             }
             engine.blocks.push(b);
         }
-        for (o, accu) in engine.outputs.iter_mut().zip(&accus) {
-            o.aggregation = Some(accu.as_ref().map_or(SNorm::UnboundedSum, |a| a.0));
+        for ((o, accu), d) in engine.outputs.iter_mut().zip(&accus).zip(&outputs) {
+            // A weighted output aggregates by its own ACCU only; fuzzylite writes none for one
+            // that does not aggregate.
+            o.aggregation = match (o.defuzzifier.kind.weighted(), accu) {
+                (Some(_), _) => d.accu.as_ref().map(|a| a.0),
+                (None, Some(a)) => Some(a.0),
+                (None, None) => Some(SNorm::UnboundedSum),
+            };
+        }
+        let kept: Vec<String> = engine
+            .inputs
+            .iter()
+            .map(|v| v.name.clone())
+            .chain(engine.outputs.iter().map(|o| o.var.name.clone()))
+            .collect();
+        if kept != declared {
+            for o in &mut engine.outputs {
+                for t in &mut o.var.terms {
+                    let Shape::Function { expr } = &mut t.shape else { continue };
+                    expr::renumber(expr, &mut |v| {
+                        let name = &declared[v as usize];
+                        kept.iter().position(|k| k == name).map(|i| i as u32)
+                    });
+                }
+            }
         }
         engine
+    }
+
+    /// FCL's COGS: the center of gravity of singletons, or — as fuzzylite writes any weighted
+    /// defuzzifier — a weighted average of Takagi-Sugeno terms (`Constant`, `Linear`,
+    /// `Function`, singletons read as constants) or of monotonic terms (Tsukamoto). Other
+    /// methods defuzzify membership functions only, on a range that is more than a point.
+    fn weighted_cogs(
+        &mut self,
+        var: &mut Variable,
+        kind: FlatDefuzzifier,
+        method_at: Option<Range<usize>>,
+    ) -> FlatDefuzzifier {
+        let fallback = self.span(method_at.unwrap_or(0..0));
+        let singleton = |s: &Shape| matches!(s, Shape::Singleton { .. });
+        let sugeno = |s: &Shape| singleton(s) || reads_variables(s) || matches!(s, Shape::Function { .. });
+        let kind = if kind != FlatDefuzzifier::Singletons {
+            if let Some(t) = var.terms.iter().find(|t| reads_variables(&t.shape)) {
+                let message = format!(
+                    "output `{}` has the Takagi-Sugeno term `{}` but the integral METHOD `{}`",
+                    var.name,
+                    t.name,
+                    vocab::fcl(vocab::DEFUZZIFIERS, kind).unwrap_or("?")
+                );
+                let mut d = C::TakagiSugeno.error(message, t.span.unwrap_or(fallback), "Takagi-Sugeno");
+                d.help = Some("Takagi-Sugeno outputs use `METHOD : COGS`".into());
+                self.diags.push(d);
+            }
+            kind
+        } else if var.terms.iter().all(|t| singleton(&t.shape)) {
+            kind
+        } else if var.terms.iter().all(|t| sugeno(&t.shape)) {
+            for t in &mut var.terms {
+                if let Shape::Singleton { x } = t.shape {
+                    t.shape = Shape::Constant { value: x };
+                }
+            }
+            FlatDefuzzifier::WeightedAverage(Weighted::TakagiSugeno)
+        } else if var.terms.iter().all(|t| t.shape.is_monotonic()) {
+            FlatDefuzzifier::WeightedAverage(Weighted::Tsukamoto)
+        } else {
+            if let Some(t) = var.terms.iter().find(|t| !sugeno(&t.shape) && !t.shape.is_monotonic()) {
+                let d = C::Unsupported.error(
+                    format!(
+                        "COGS defuzzifies singletons, Takagi-Sugeno terms or monotonic (Tsukamoto) terms; `{}` is none of them",
+                        t.name
+                    ),
+                    t.span.unwrap_or(fallback),
+                    "not a singleton",
+                );
+                self.diags.push(d);
+            }
+            kind
+        };
+        if kind.weighted().is_none() && var.min == var.max {
+            let message = format!("range [{0}, {0}] of `{1}` is one point", var.min, var.name);
+            let d = C::BadRange.error(message, var.span.unwrap_or(fallback), "needs a range");
+            self.diags.push(d);
+        }
+        kind
     }
 
     /// A declared variable no rule uses and no block defines: a warning, and it is left out.
@@ -150,7 +246,8 @@ impl<'t> Parser<'t, '_> {
             self.error(C::BadRange, message, d.span.clone(), "no terms");
             return None;
         }
-        if d.terms.is_empty() {
+        // An input without terms is read by Takagi-Sugeno terms only (fuzzylite writes such).
+        if d.terms.is_empty() && output {
             self.error(C::BadRange, format!("`{}` has no terms", d.name), d.span.clone(), "no TERM");
             return None;
         }
@@ -171,6 +268,11 @@ impl<'t> Parser<'t, '_> {
             return Some(placeholder());
         }
         let (min, max) = match &d.range {
+            Some((lo, hi, at)) if lo == hi && !output => {
+                let message = format!("range ({lo} .. {hi}) of input `{}` is one point", d.name);
+                self.error(C::BadRange, message, at.clone(), "min must be below max");
+                return Some(placeholder());
+            }
             Some((lo, hi, _)) => (*lo, *hi),
             None => {
                 let mut lo = f64::INFINITY;

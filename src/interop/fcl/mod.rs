@@ -20,6 +20,7 @@ pub(super) mod write;
 use std::ops::Range;
 
 use super::codes::InteropCode as C;
+use super::expr;
 use super::fll::numeric_shape;
 use super::ir::*;
 use super::text::did_you_mean;
@@ -29,7 +30,7 @@ use crate::diagnostic::{Diagnostic, Diagnostics, Severity};
 use crate::math::{BinOp, Leaf, MathExpr, MathFn};
 use crate::membership::{SHAPES, Shape, ShapeKind};
 use crate::operators::{SNorm, TNorm};
-use crate::plan::{Activation, FlatDefuzzifier};
+use crate::plan::{Activation, FlatDefuzzifier, Weighted};
 use crate::source::{FileId, Span};
 
 use lex::{Tok, lex};

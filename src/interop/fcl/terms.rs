@@ -10,14 +10,16 @@ impl<'t> Parser<'t, '_> {
             self.recover();
             return None;
         };
+        // fuzzylite reads such files (its MATLAB exports have them): rules name the first.
         if let Some(first) = decl.terms.iter().find(|t| t.name == name).and_then(|t| t.span) {
-            let d = C::Duplicate
-                .error(
-                    format!("`{}` has two terms named `{name}`", decl.name),
+            let mut d = C::Duplicate
+                .warning(
+                    format!("`{}` has two terms named `{name}`; rules name the first", decl.name),
                     self.span(at.clone()),
                     "again here",
                 )
                 .with_label(first, "first here");
+            d.help = Some("fuzzylite does the same; rename the terms to use them all".into());
             self.diags.push(d);
         }
         if !self.eat(&Tok::Assign) {
@@ -70,6 +72,19 @@ impl<'t> Parser<'t, '_> {
             Tok::Word(w) => {
                 let upper = w.to_ascii_uppercase();
                 let rest = &toks[1..];
+                if w == "Function" {
+                    // fuzzylite's FCL: a formula of `x` and the engine's variables.
+                    let start = rest.first().map_or(at.end, |t| t.1.start);
+                    let names: Vec<String> =
+                        self.inputs.iter().chain(&self.outputs).map(|d| d.name.clone()).collect();
+                    return match expr::parse_reading(&self.text[start..at.end], start, false, &names) {
+                        Ok(expr) => Some((Shape::Function { expr }, 1.0)),
+                        Err((message, r)) => {
+                            self.error(C::BadParameter, message, r, "in this formula");
+                            None
+                        }
+                    };
+                }
                 if upper == "FUNCTION" {
                     let message = "FUNCTION terms (values computed from variables) are not supported";
                     self.error(C::Unsupported, message, first_at, "FUNCTION term");
@@ -131,6 +146,9 @@ impl<'t> Parser<'t, '_> {
                 let jfl = ShapeKind::of_fcl(w).and_then(|k| k.fcl.as_ref().map(|f| (k, f)));
                 let shape = match upper.as_str() {
                     _ if fuzzylite => None,
+                    // fuzzylite's Takagi-Sugeno terms (outputs only: checked when building).
+                    "CONSTANT" => want(1, self).then(|| Shape::Constant { value: p[0] }),
+                    "LINEAR" => Some(Shape::Linear { coefficients: p.clone() }),
                     _ if jfl.is_some() => jfl.and_then(|(kind, fcl)| {
                         want(fcl.order.len(), self).then(|| {
                             let mut q = vec![0.0; fcl.order.len()];

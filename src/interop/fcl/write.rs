@@ -28,7 +28,9 @@ fn fcl_snorm(s: SNorm) -> &'static str {
 }
 
 /// An FCL term definition, and whether jFuzzyLogic reads it (`false`: fuzzylite's dialect).
-fn fcl_term(t: &Term) -> Option<(String, bool)> {
+/// Functions are written (in fuzzylite's dialect) only as terms of weighted outputs (`names`:
+/// the engine's variables, which they may read).
+fn fcl_term(t: &Term, weighted: Option<&[String]>) -> Option<(String, bool)> {
     let p = |v: &[f64]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ");
     let points = |pts: &[(f64, f64)], h: f64| {
         pts.iter().map(|(x, y)| format!("({}, {})", num(*x), num(y * h))).collect::<Vec<_>>().join(" ")
@@ -36,13 +38,16 @@ fn fcl_term(t: &Term) -> Option<(String, bool)> {
     let h = t.height;
     let plain = h == 1.0;
     Some(match &t.shape {
+        // A Tsukamoto term stays the monotonic shape it is (points would not be inverted).
+        Shape::Ramp { .. } if weighted.is_some() => (fll::write::term(t, &[]), false),
         Shape::Singleton { x } if plain => (num(*x), true),
         Shape::Points { points: pts } => (points(pts, h), true),
         Shape::LeftShoulder { a, b } => (points(&[(*a, 1.0), (*b, 0.0)], h), true),
         Shape::RightShoulder { a, b } => (points(&[(*a, 0.0), (*b, 1.0)], h), true),
         Shape::Ramp { start, end } if start < end => (points(&[(*start, 0.0), (*end, 1.0)], h), true),
         Shape::Ramp { start, end } => (points(&[(*end, 1.0), (*start, 0.0)], h), true),
-        Shape::Function { .. } => return None,
+        Shape::Function { .. } if weighted.is_none() => return None,
+        Shape::Constant { value } => (num(*value), true),
         s => match s.numeric() {
             Some((kind, params)) if plain && kind.fcl.is_some() => {
                 let fcl = kind.fcl.as_ref().expect("checked in the guard");
@@ -50,7 +55,7 @@ fn fcl_term(t: &Term) -> Option<(String, bool)> {
                     fcl.order.iter().zip(fcl.scale).map(|(&i, &scale)| scale * params[i]).collect();
                 (format!("{} {}", fcl.name, p(&jfl)), true)
             }
-            _ => (fll::write::term(t), false),
+            _ => (fll::write::term(t, weighted.unwrap_or(&[])), false),
         },
     })
 }
@@ -96,9 +101,10 @@ pub(crate) fn write(e: &Engine, _sources: &SourceMap) -> (String, Vec<Diagnostic
             "FCL does not clamp inputs into their ranges (fuzzylite's `lock-range`): values outside them give other results".into(),
         );
     }
-    let term_lines = |w: &mut String, d: &mut Vec<Diagnostic>, v: &Variable| {
+    let names = fll::write::variable_names(e);
+    let term_lines = |w: &mut String, d: &mut Vec<Diagnostic>, v: &Variable, weighted: bool| {
         for t in &v.terms {
-            match fcl_term(t) {
+            match fcl_term(t, weighted.then_some(&names[..])) {
                 Some((def, jfl)) => {
                     let _ = writeln!(w, "    TERM {} := {def};", t.name);
                     if !jfl {
@@ -122,20 +128,27 @@ pub(crate) fn write(e: &Engine, _sources: &SourceMap) -> (String, Vec<Diagnostic
     };
     for v in &e.inputs {
         let _ = writeln!(w, "FUZZIFY {}", v.name);
-        term_lines(w, &mut diags, v);
+        term_lines(w, &mut diags, v, false);
         let _ = writeln!(w, "END_FUZZIFY\n");
     }
     // One accumulation for the whole engine goes in each RULEBLOCK (jFuzzyLogic); otherwise
     // each output's goes in its DEFUZZIFY (fuzzylite's dialect).
+    // A weighted output aggregates only by its own DEFUZZIFY's ACCU (how fuzzylite writes it).
     let accus: Vec<SNorm> = e.outputs.iter().map(|o| o.aggregation.unwrap_or(SNorm::UnboundedSum)).collect();
-    let one_accu = accus.windows(2).all(|p| p[0] == p[1]);
+    let integrated: Vec<SNorm> = e
+        .outputs
+        .iter()
+        .zip(&accus)
+        .filter(|(o, _)| o.defuzzifier.kind.weighted().is_none())
+        .map(|(_, a)| *a)
+        .collect();
+    let one_accu = integrated.windows(2).all(|p| p[0] == p[1]);
     for (o, accu) in e.outputs.iter().zip(&accus) {
         let _ = writeln!(w, "DEFUZZIFY {}", o.var.name);
         let d = o.defuzzifier;
         let (min, max) = (o.var.min, o.var.max);
-        let exact_cog = d.kind != FlatDefuzzifier::Singletons
-            && d.resolution == JFUZZYLOGIC_POINTS
-            && d.sampling == Sampling::Midpoint;
+        let exact_cog =
+            d.kind.integrates() && d.resolution == JFUZZYLOGIC_POINTS && d.sampling == Sampling::Midpoint;
         if exact_cog {
             // jFuzzyLogic samples min + i h: shifting the range by h/2 gives fuzzylite's midpoints.
             let h = (max - min) / JFUZZYLOGIC_POINTS as f64;
@@ -147,10 +160,23 @@ pub(crate) fn write(e: &Engine, _sources: &SourceMap) -> (String, Vec<Diagnostic
         } else {
             let _ = writeln!(w, "    RANGE := ({} .. {});", num(min), num(max));
         }
-        term_lines(w, &mut diags, &o.var);
-        let method = vocab::fcl(vocab::DEFUZZIFIERS, d.kind).unwrap_or("COG");
+        let weighted = d.kind.weighted();
+        term_lines(w, &mut diags, &o.var, weighted.is_some());
+        let method = match d.kind {
+            // fuzzylite writes every weighted average as COGS; fzb reads it back by the terms.
+            FlatDefuzzifier::WeightedAverage(_) => "COGS",
+            FlatDefuzzifier::WeightedSum(_) => {
+                error(
+                    &mut diags,
+                    o.var.span,
+                    format!("`{}`: FCL has no weighted sum (`WeightedSum`)", o.var.name),
+                );
+                "COGS"
+            }
+            kind => vocab::fcl(vocab::DEFUZZIFIERS, kind).unwrap_or("COG"),
+        };
         let sampled_like_jfl = d.sampling == Sampling::Left && d.resolution == JFUZZYLOGIC_POINTS;
-        if d.kind != FlatDefuzzifier::Singletons && !sampled_like_jfl && !exact_cog {
+        if d.kind.integrates() && !sampled_like_jfl && !exact_cog {
             warn(
                 &mut diags,
                 o.var.span,
@@ -169,8 +195,15 @@ pub(crate) fn write(e: &Engine, _sources: &SourceMap) -> (String, Vec<Diagnostic
         } else if !o.default.is_nan() {
             let _ = writeln!(w, "    DEFAULT := {};", num(o.default));
         }
-        if !one_accu {
-            let _ = writeln!(w, "    ACCU : {};", fcl_snorm(*accu));
+        match (weighted, o.aggregation) {
+            (Some(_), Some(a)) => {
+                let _ = writeln!(w, "    ACCU : {};", fcl_snorm(a));
+            }
+            (Some(_), None) => {}
+            (None, _) if !one_accu => {
+                let _ = writeln!(w, "    ACCU : {};", fcl_snorm(*accu));
+            }
+            (None, _) => {}
         }
         let _ = writeln!(w, "END_DEFUZZIFY\n");
     }
@@ -218,7 +251,7 @@ pub(crate) fn write(e: &Engine, _sources: &SourceMap) -> (String, Vec<Diagnostic
         }
         let _ = writeln!(w, "    ACT : {};", fcl_tnorm(imp));
         if one_accu {
-            if let Some(a) = accus.first() {
+            if let Some(a) = integrated.first() {
                 let _ = writeln!(w, "    ACCU : {};", fcl_snorm(*a));
             }
         }

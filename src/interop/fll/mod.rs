@@ -5,8 +5,10 @@
 //! stops at the first problem: every line is read, each problem is a diagnostic on its line,
 //! and an engine is returned only when there is no error. Names and semantics follow fuzzylite
 //! 6–8 and pyfuzzylite 8 (docs/interop.md); FLL 5's `accumulation:` is read as `aggregation:`.
-//! Takagi-Sugeno outputs (`Constant`, `Linear` terms, `WeightedAverage`/`WeightedSum`) are errors,
-//! or with [`ImportOptions::skip_takagi_sugeno`] warnings and left out. Writing FLL: `write.rs`.
+//! Takagi-Sugeno and Tsukamoto outputs (`Constant`, `Linear`, `Function` terms,
+//! `WeightedAverage`/`WeightedSum`, `Automatic` resolved from the terms) are read; with
+//! [`ImportOptions::skip_takagi_sugeno`] they are left out with a warning each. Writing FLL:
+//! `write.rs`.
 
 mod rule_blocks;
 mod variables;
@@ -20,7 +22,7 @@ use super::ir::*;
 use super::text::{did_you_mean, number, words};
 use super::vocab::{self, SNORMS, TNORMS};
 use super::{ImportOptions, rules};
-use crate::diagnostic::{Diagnostic, Diagnostics, Severity};
+use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::math::MathExpr;
 use crate::membership::{SHAPES, Shape, ShapeKind};
 use crate::operators::{SNorm, TNorm};
@@ -84,6 +86,10 @@ struct Reader<'t, 'd> {
     file: FileId,
     options: &'t ImportOptions,
     diags: &'d mut Diagnostics,
+    /// The engine's variable names, inputs then outputs (what output `Function`s may read).
+    variables: Vec<String>,
+    /// The number of inputs among them.
+    input_count: usize,
 }
 
 /// Reads an FLL engine. `None` when there was an error (all of them are in `diags`).
@@ -94,7 +100,7 @@ pub(super) fn read(
     diags: &mut Diagnostics,
 ) -> Option<Engine> {
     let had_errors = diags.has_errors();
-    let mut r = Reader { file, options, diags };
+    let mut r = Reader { file, options, diags, variables: Vec::new(), input_count: 0 };
     let sections = r.sections(text);
     let engine = r.engine(&sections);
     (!r.diags.has_errors() && !had_errors).then_some(engine)
@@ -173,6 +179,13 @@ impl Reader<'_, '_> {
             compat: self.options.compat,
         };
         // Variables first: rules may name variables declared after their block.
+        for kind in [Kind::Input, Kind::Output] {
+            let names = sections.iter().filter(|s| s.kind == kind).map(|s| s.header.value.to_string());
+            self.variables.extend(names);
+            if kind == Kind::Input {
+                self.input_count = self.variables.len();
+            }
+        }
         let mut outputs: Vec<(Output, bool)> = Vec::new();
         for s in sections {
             match s.kind {
@@ -198,6 +211,10 @@ impl Reader<'_, '_> {
             outputs.iter().enumerate().filter(|(_, (_, ts))| *ts).map(|(i, _)| i).collect();
         let dropped_names: Vec<String> = dropped.iter().map(|i| outputs[*i].0.var.name.clone()).collect();
         engine.outputs = outputs.into_iter().filter(|(_, ts)| !ts).map(|(o, _)| o).collect();
+        if !dropped.is_empty() {
+            let first_output = engine.inputs.len();
+            self.renumber_outputs(&mut engine, &dropped, first_output);
+        }
         for s in sections.iter().filter(|s| s.kind == Kind::Block) {
             if let Some(b) = self.block(s, &engine, &dropped_names) {
                 engine.blocks.push(b);
@@ -223,14 +240,19 @@ impl Reader<'_, '_> {
             }
             for (k, t) in v.terms.iter().enumerate() {
                 if let Some(first) = v.terms[..k].iter().find(|u| u.name == t.name) {
+                    // fuzzylite reads such files (MATLAB exports have them): rules name the first.
                     if let (Some(here), Some(there)) = (t.span, first.span) {
-                        let d = C::Duplicate
-                            .error(
-                                format!("`{}` has two terms named `{}`", v.name, t.name),
+                        let mut d = C::Duplicate
+                            .warning(
+                                format!(
+                                    "`{}` has two terms named `{}`; rules name the first",
+                                    v.name, t.name
+                                ),
                                 here,
                                 "again here",
                             )
                             .with_label(there, "first here");
+                        d.help = Some("fuzzylite does the same; rename the terms to use them all".into());
                         self.push(d);
                     }
                 }

@@ -1,6 +1,13 @@
 //! Input and output variables: their settings, terms and defuzzifiers.
 
 use super::*;
+use crate::interop::fzb_out::weighted_system;
+use crate::math::Leaf;
+use crate::plan::Weighted;
+
+/// Where a weighted defuzzifier is written, whether it is `WeightedSum`, and its type (`None`:
+/// `Automatic`).
+pub(super) type WeightedAt = (Range<usize>, bool, Option<Weighted>);
 
 impl Reader<'_, '_> {
     /// An input or output variable's common settings; returns also the output settings' entries.
@@ -40,7 +47,9 @@ impl Reader<'_, '_> {
                     }
                     let (lo, hi) = (self.num(w[0].0, w[0].1.clone()), self.num(w[1].0, w[1].1.clone()));
                     if let (Some(lo), Some(hi)) = (lo, hi) {
-                        if lo >= hi || !lo.is_finite() || !hi.is_finite() {
+                        // An output's range may be one point (checked by `output`: only a
+                        // weighted defuzzifier allows it, as MATLAB's Sugeno exports have it).
+                        if lo > hi || (lo == hi && !output) || !lo.is_finite() || !hi.is_finite() {
                             self.error(
                                 C::BadRange,
                                 format!("range [{lo}, {hi}] is empty or not finite"),
@@ -75,7 +84,8 @@ impl Reader<'_, '_> {
                 "declared without a range",
             );
         }
-        if var.terms.is_empty() && !broken {
+        // An input without terms is read by `Linear` and `Function` terms only (fuzzylite).
+        if var.terms.is_empty() && output && !broken {
             self.error(C::BadRange, format!("`{}` has no terms", var.name), at, "declared without `term:`s");
         }
         parts.var = var;
@@ -112,7 +122,9 @@ impl Reader<'_, '_> {
             "Function" => {
                 let text_at = w[2..].first().map_or(ty_at.end, |f| f.1.start);
                 let formula = &e.value[text_at - e.value_at..];
-                match expr::parse(formula, text_at, false) {
+                // An output's function may be a Takagi-Sugeno term reading the engine's variables.
+                let variables = if output { &self.variables[..] } else { &[] };
+                match expr::parse_reading(formula, text_at, false, variables) {
                     Ok(expr) => Some((term(Shape::Function { expr }, 1.0), false)),
                     Err((message, at)) => {
                         let code =
@@ -122,8 +134,37 @@ impl Reader<'_, '_> {
                     }
                 }
             }
-            // Reported once per output (`output`); a placeholder keeps the name known to rules.
-            "Constant" | "Linear" if output => Some((term(Shape::Singleton { x: 0.0 }, 1.0), true)),
+            "Constant" | "Linear" if output => {
+                let p = self.params(rest)?;
+                if ty == "Constant" && p.len() != 1 {
+                    let message = format!("`Constant` takes 1 parameter, found {}", p.len());
+                    self.error(C::BadTerm, message, params_at, "parameters");
+                    return None;
+                }
+                if ty == "Linear" && p.len() > self.input_count + 1 {
+                    let message = format!(
+                        "`Linear` takes a coefficient per input and a constant ({} at most), found {}",
+                        self.input_count + 1,
+                        p.len()
+                    );
+                    self.error(C::BadTerm, message, params_at, "parameters");
+                    return None;
+                }
+                if p.iter().any(|c| !c.is_finite()) {
+                    self.error(
+                        C::BadParameter,
+                        format!("the parameters of `{ty}` must be finite"),
+                        params_at,
+                        "",
+                    );
+                    return None;
+                }
+                let shape = match ty {
+                    "Constant" => Shape::Constant { value: p[0] },
+                    _ => Shape::Linear { coefficients: p },
+                };
+                Some((term(shape, 1.0), true))
+            }
             "Constant" => {
                 let p = self.params(rest)?;
                 if p.len() != 1 {
@@ -217,18 +258,8 @@ impl Reader<'_, '_> {
         ok.then_some(out)
     }
 
-    /// A Takagi-Sugeno problem: an error, or a warning when such outputs are skipped.
-    pub(super) fn takagi_sugeno(&mut self, mut d: Diagnostic) {
-        if self.options.skip_takagi_sugeno {
-            d.severity = Severity::Warning;
-            d.message = d.message.replace("; fzb imports Mamdani outputs only", ": left out");
-        } else {
-            d.help = Some("evaluate the engine's Mamdani outputs alone with `--skip-takagi-sugeno`".into());
-        }
-        self.push(d);
-    }
-
-    /// An output variable, and whether it is left out as Takagi-Sugeno.
+    /// An output variable, and whether it is left out (a Takagi-Sugeno or Tsukamoto output
+    /// under [`ImportOptions::skip_takagi_sugeno`]).
     pub(super) fn output(&mut self, s: &Section<'_>) -> (Output, bool) {
         let parts = self.variable(s, true);
         let mut out = Output {
@@ -243,6 +274,7 @@ impl Reader<'_, '_> {
             lock_previous: false,
         };
         let mut ts = parts.takagi_sugeno;
+        let mut weighted = None;
         let mut defuzzifier_seen = false;
         for &i in &parts.rest {
             let e = &s.entries[i];
@@ -262,33 +294,54 @@ impl Reader<'_, '_> {
                     defuzzifier_seen = true;
                     match self.defuzzifier(e) {
                         Some(Ok(d)) => out.defuzzifier = d,
-                        Some(Err(at)) => ts.push((
-                            self.span(at),
-                            e.value.split_whitespace().next().unwrap_or("").to_string(),
-                        )),
+                        Some(Err((at, sum, ty))) => {
+                            let word = e.value.split_whitespace().next().unwrap_or("").to_string();
+                            ts.push((self.span(at), word));
+                            weighted = Some((sum, ty));
+                        }
                         None => {}
                     }
                 }
                 _ => self.unknown_key(e, "OutputVariable", &OUTPUT_KEYS[..9]),
             }
         }
-        let takagi_sugeno = !ts.is_empty();
-        if takagi_sugeno {
-            let what: Vec<String> = ts.iter().map(|(_, w)| format!("`{w}`")).collect();
-            let mut what = what.clone();
+        let system = match weighted {
+            Some((sum, ty)) => {
+                let kind = self.weighted_kind(&out, ty);
+                out.defuzzifier.kind = if sum {
+                    FlatDefuzzifier::WeightedSum(kind)
+                } else {
+                    FlatDefuzzifier::WeightedAverage(kind)
+                };
+                Some(kind)
+            }
+            None => {
+                self.mamdani_terms(&out, &ts);
+                None
+            }
+        };
+        if system.is_none() && out.var.min == out.var.max {
+            let at = out.var.span.map_or(s.header.line.clone(), |sp| sp.range());
+            let message = format!("range [{0}, {0}] of `{1}` is one point", out.var.min, out.var.name);
+            self.error(C::BadRange, message, at, "an integral defuzzifier needs a range");
+        }
+        let left_out = system.is_some() && self.options.skip_takagi_sugeno;
+        if left_out {
+            let mut what: Vec<String> = ts.iter().map(|(_, w)| format!("`{w}`")).collect();
             what.dedup();
             let message = format!(
-                "output `{}` is Takagi-Sugeno ({}); fzb imports Mamdani outputs only",
+                "output `{}` is {} ({}): left out",
                 out.var.name,
+                weighted_system(system.expect("weighted")),
                 what.join(", ")
             );
-            let mut d = C::TakagiSugeno.error(message, ts[0].0, "Takagi-Sugeno");
+            let mut d = C::TakagiSugeno.warning(message, ts[0].0, weighted_system(system.expect("weighted")));
             for (span, _) in &ts[1..] {
                 d = d.with_label(*span, "");
             }
-            self.takagi_sugeno(d);
+            self.push(d);
         }
-        if !defuzzifier_seen && !takagi_sugeno && !s.broken && !self.unknown_keys(s, true) {
+        if !defuzzifier_seen && !s.broken && !self.unknown_keys(s, true) {
             let at = out.var.span.map_or(s.header.line.clone(), |sp| sp.range());
             self.error(
                 C::MissingOperator,
@@ -297,7 +350,129 @@ impl Reader<'_, '_> {
                 "declared without a defuzzifier",
             );
         }
-        (out, takagi_sugeno)
+        (out, left_out)
+    }
+
+    /// The type of a weighted defuzzifier: as written, or (`Automatic`, `None`) Takagi-Sugeno
+    /// when every term is `Constant`, `Linear` or `Function`, Tsukamoto when every term is
+    /// monotonic. A Tsukamoto output's terms must be monotonic.
+    fn weighted_kind(&mut self, out: &Output, ty: Option<Weighted>) -> Weighted {
+        let terms = &out.var.terms;
+        let sugeno = |t: &Term| {
+            matches!(t.shape, Shape::Function { .. } | Shape::Constant { .. } | Shape::Linear { .. })
+        };
+        let kind = match ty {
+            Some(k) => k,
+            None if terms.iter().all(sugeno) => Weighted::TakagiSugeno,
+            None if terms.iter().all(|t| t.shape.is_monotonic()) => Weighted::Tsukamoto,
+            None => {
+                let (a, b) = (
+                    terms.iter().find(|t| sugeno(t)).or(terms.first()),
+                    terms.iter().find(|t| !sugeno(t) && !t.shape.is_monotonic()),
+                );
+                if let (Some(a), Some(b), Some(at)) = (a, b, b.and_then(|b| b.span)) {
+                    let mut d = C::TakagiSugeno.error(
+                        format!(
+                            "`{}`: `Automatic` finds neither a Takagi-Sugeno output (every term `Constant`, `Linear` or `Function`) nor a Tsukamoto one (every term monotonic)",
+                            out.var.name
+                        ),
+                        at,
+                        "neither",
+                    );
+                    if let Some(first) = a.span.filter(|_| a.name != b.name) {
+                        d = d.with_label(first, "");
+                    }
+                    d.help = Some(
+                        "name the type: `WeightedAverage TakagiSugeno` or `WeightedAverage Tsukamoto`".into(),
+                    );
+                    self.push(d);
+                }
+                Weighted::TakagiSugeno
+            }
+        };
+        if kind == Weighted::Tsukamoto {
+            for t in terms.iter().filter(|t| !t.shape.is_monotonic()) {
+                if let Some(at) = t.span {
+                    let mut d = C::TakagiSugeno.error(
+                        format!(
+                            "`{}` is a Tsukamoto output: its term `{}` is not monotonic",
+                            out.var.name, t.name
+                        ),
+                        at,
+                        "not monotonic",
+                    );
+                    d.help =
+                        Some("Tsukamoto inverts Ramp, Sigmoid, SShape, ZShape, Concave and Arc terms".into());
+                    self.push(d);
+                }
+            }
+        }
+        kind
+    }
+
+    /// An output with an integral defuzzifier: no `Constant` or `Linear` terms (`ts`), and
+    /// functions of `x` only.
+    fn mamdani_terms(&mut self, out: &Output, ts: &[(Span, String)]) {
+        if let Some((at, _)) = ts.first() {
+            let mut what: Vec<String> = ts.iter().map(|(_, w)| format!("`{w}`")).collect();
+            what.dedup();
+            let mut d = C::TakagiSugeno.error(
+                format!(
+                    "output `{}` has Takagi-Sugeno terms ({}) but the integral defuzzifier `{}`",
+                    out.var.name,
+                    what.join(", "),
+                    out.defuzzifier.kind.name()
+                ),
+                *at,
+                "Takagi-Sugeno",
+            );
+            d.help = Some("Takagi-Sugeno outputs use `defuzzifier: WeightedAverage` or `WeightedSum`".into());
+            self.push(d);
+        }
+        for t in &out.var.terms {
+            let Shape::Function { expr } = &t.shape else { continue };
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            if let (true, Some(at)) = (leaves.iter().any(|l| *l != Leaf::X), t.span) {
+                self.error(
+                    C::Unsupported,
+                    format!(
+                        "`{}` reads the engine's variables: a `Function` of an output with an integral defuzzifier reads only `x`",
+                        t.name
+                    ),
+                    at.range(),
+                    "reads variables",
+                );
+            }
+        }
+    }
+
+    /// Renumbers the variables output functions read once the outputs `dropped` are left out;
+    /// reading a left-out output is an error.
+    pub(super) fn renumber_outputs(&mut self, engine: &mut Engine, dropped: &[usize], first_output: usize) {
+        let names = self.variables.clone();
+        for o in &mut engine.outputs {
+            for t in &mut o.var.terms {
+                let Shape::Function { expr } = &mut t.shape else { continue };
+                let mut gone = None;
+                expr::renumber(expr, &mut |v| {
+                    let v = v as usize;
+                    if v < first_output {
+                        return Some(v as u32);
+                    }
+                    let k = v - first_output;
+                    if dropped.contains(&k) {
+                        gone = Some(v);
+                        return None;
+                    }
+                    Some((v - dropped.iter().filter(|d| **d < k).count()) as u32)
+                });
+                if let (Some(v), Some(at)) = (gone, t.span) {
+                    let message = format!("`{}` reads `{}`, an output that is left out", t.name, names[v]);
+                    self.error(C::TakagiSugeno, message, at.range(), "left out");
+                }
+            }
+        }
     }
 
     pub(super) fn default_resolution(&self) -> u32 {
@@ -307,8 +482,9 @@ impl Reader<'_, '_> {
         }
     }
 
-    /// `Some(Err(at))`: a Takagi-Sugeno defuzzifier there.
-    pub(super) fn defuzzifier(&mut self, e: &Entry<'_>) -> Option<Result<Defuzzifier, Range<usize>>> {
+    /// `Some(Err((at, sum, type)))`: a weighted defuzzifier there, `WeightedSum` or not, its
+    /// type (`None`: `Automatic`).
+    pub(super) fn defuzzifier(&mut self, e: &Entry<'_>) -> Option<Result<Defuzzifier, WeightedAt>> {
         let w = words(e.value, e.value_at);
         let Some((name, at)) = w.first().cloned() else {
             self.error(C::MissingOperator, "expected a defuzzifier", e.line.clone(), "empty");
@@ -316,7 +492,33 @@ impl Reader<'_, '_> {
         };
         let kind = match (vocab::from_fll(vocab::DEFUZZIFIERS, name), name) {
             (Some(kind), _) => kind,
-            (None, "WeightedAverage" | "WeightedSum") => return Some(Err(at)),
+            (None, "WeightedAverage" | "WeightedSum") => {
+                let sum = name == "WeightedSum";
+                let ty = match w.get(1).map(|t| (t.0, t.1.clone())) {
+                    None | Some(("Automatic", _)) => None,
+                    Some(("TakagiSugeno", _)) => Some(Weighted::TakagiSugeno),
+                    Some(("Tsukamoto", _)) => Some(Weighted::Tsukamoto),
+                    Some((t, t_at)) => {
+                        let mut d = C::BadOperator.error(
+                            format!("unknown type `{t}` of `{name}`"),
+                            self.span(t_at),
+                            "unknown",
+                        );
+                        d.help = did_you_mean(t, ["Automatic", "TakagiSugeno", "Tsukamoto"]);
+                        self.push(d);
+                        return None;
+                    }
+                };
+                if let Some((_, extra)) = w.get(2) {
+                    self.error(
+                        C::Syntax,
+                        format!("expected `defuzzifier: {name} [TYPE]`"),
+                        extra.clone(),
+                        "unexpected",
+                    );
+                }
+                return Some(Err((at, sum, ty)));
+            }
             (None, "none") => {
                 self.error(C::MissingOperator, "a Mamdani output needs a defuzzifier", at, "`none`");
                 return None;

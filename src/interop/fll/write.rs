@@ -1,6 +1,7 @@
 //! Writing an [`Engine`] as FLL text.
 //!
-//! FLL expresses every engine fzb imports, so FLL output is exact; the one rewrite is a `not`
+//! FLL expresses every engine fzb imports (Takagi-Sugeno and Tsukamoto outputs too), so FLL
+//! output is exact; the one rewrite is a `not`
 //! over a group (FCL's `NOT (a OR b)`), which FLL lacks: it is pushed down to the propositions
 //! by De Morgan's laws, exact for `min`/`max` (a warning otherwise).
 
@@ -24,8 +25,14 @@ fn snorm_name(s: SNorm) -> &'static str {
     vocab::fll(SNORMS, s).unwrap_or("Maximum")
 }
 
-/// An FLL term: type and parameters (height appended when not 1).
-pub(in crate::interop) fn term(t: &Term) -> String {
+/// The engine's variable names, inputs then outputs (what `Leaf::Var` numbers).
+pub(in crate::interop) fn variable_names(e: &Engine) -> Vec<String> {
+    e.inputs.iter().map(|v| v.name.clone()).chain(e.outputs.iter().map(|o| o.var.name.clone())).collect()
+}
+
+/// An FLL term: type and parameters (height appended when not 1); a function may read the
+/// engine's variables, named by `names` ([`variable_names`]).
+pub(in crate::interop) fn term(t: &Term, names: &[String]) -> String {
     let p = |v: &[f64]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ");
     let body = match &t.shape {
         Shape::LeftShoulder { a, b } => format!("Ramp {}", p(&[*b, *a])),
@@ -35,7 +42,11 @@ pub(in crate::interop) fn term(t: &Term) -> String {
             let flat: Vec<f64> = points.iter().flat_map(|(x, y)| [*x, *y]).collect();
             format!("Discrete {}", p(&flat))
         }
-        Shape::Function { expr } => return format!("Function {}", expr::to_text(expr)),
+        Shape::Function { expr } => return format!("Function {}", expr::to_text_reading(expr, names)),
+        Shape::Constant { value } => return format!("Constant {}", num(*value)),
+        Shape::Linear { coefficients } => {
+            return format!("Linear {}", p(coefficients)).trim_end().to_string();
+        }
         numeric => match numeric.numeric() {
             // Every other shape has a fuzzylite term type with its parameters (`SHAPES`).
             Some((kind, params)) => format!("{} {}", kind.fll.unwrap_or(kind.name), p(&params)),
@@ -102,16 +113,17 @@ pub(crate) fn write(e: &Engine) -> (String, Vec<Diagnostic>) {
         let _ = writeln!(w, "  range: {} {}", num(range.0), num(range.1));
         let _ = writeln!(w, "  lock-range: {}", v.lock_range);
     };
+    let names = variable_names(e);
     for v in &e.inputs {
         var(w, "InputVariable", v, (v.min, v.max));
         for t in &v.terms {
-            let _ = writeln!(w, "  term: {} {}", t.name, term(t));
+            let _ = writeln!(w, "  term: {} {}", t.name, term(t, &names));
         }
     }
     for o in &e.outputs {
         let d = o.defuzzifier;
         let mut range = (o.var.min, o.var.max);
-        if d.sampling == Sampling::Left && d.kind != FlatDefuzzifier::Singletons {
+        if d.sampling == Sampling::Left && d.kind.integrates() {
             // jFuzzyLogic samples min + i h: fuzzylite's midpoints of the range shifted by -h/2.
             let h = (range.1 - range.0) / d.resolution as f64;
             range = (range.0 - h / 2.0, range.1 - h / 2.0);
@@ -124,15 +136,12 @@ pub(crate) fn write(e: &Engine) -> (String, Vec<Diagnostic>) {
         var(w, "OutputVariable", &o.var, range);
         let _ = writeln!(w, "  aggregation: {}", o.aggregation.map_or("none", snorm_name));
         let singletons = d.kind == FlatDefuzzifier::Singletons;
-        let span = at(o.var.span, engine_span(e));
         if singletons {
-            // fuzzylite computes the same Σ x A / Σ A from Constant terms and WeightedAverage.
-            diags.push(C::Approximate.warning(
-                format!("`{}`: FCL's COGS is written as Constant terms with `WeightedAverage` (exact in fuzzylite), which fzb reads only as Takagi-Sugeno", o.var.name),
-                span,
-                "here",
-            ));
+            // fuzzylite (and fzb) compute the same Σ x A / Σ A from Constant terms and
+            // WeightedAverage over the aggregated degrees.
             let _ = writeln!(w, "  defuzzifier: WeightedAverage TakagiSugeno");
+        } else if let Some(kind) = d.kind.weighted() {
+            let _ = writeln!(w, "  defuzzifier: {} {}", d.kind.name(), kind.name());
         } else {
             let _ = writeln!(w, "  defuzzifier: {} {}", d.kind.name(), d.resolution);
         }
@@ -144,7 +153,7 @@ pub(crate) fn write(e: &Engine) -> (String, Vec<Diagnostic>) {
                     let _ = writeln!(w, "  term: {} Constant {}", t.name, num(x));
                 }
                 _ => {
-                    let _ = writeln!(w, "  term: {} {}", t.name, term(t));
+                    let _ = writeln!(w, "  term: {} {}", t.name, term(t, &names));
                 }
             }
         }
