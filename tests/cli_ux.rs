@@ -395,10 +395,29 @@ fn every_command_says_which_format_a_file_is() {
     assert!(err.contains("is an FLL file") && err.contains("fzb convert"), "{err}");
     assert!(!err.contains("E0"), "no .fzb syntax error: {err}");
 
-    let fis = dir.write("tipper.fis", "[System]\nName='tipper'\nType='mamdani'\n");
-    for cmd in ["check", "lint", "compile", "eval"] {
-        let (_, err) = exits(&fzb([cmd, &fis]), 1);
-        assert!(err.contains("MATLAB") && err.contains("FIS"), "{cmd}: {err}");
+    // MATLAB FIS: read like FLL (a broken one gives FIS diagnostics, never a .fzb syntax error).
+    let fis = dir.write("tipper.fis", TIPPER_FIS);
+    let (_, err) = exits(&fzb(["check", &fis]), 0);
+    assert!(err.contains("ok (an FIS engine"), "{err}");
+    let (plan, _) = exits(&fzb(["compile", &fis, "--emit", "json"]), 0);
+    let plan: Value = serde_json::from_str(&plan).unwrap();
+    assert!(plan["flat"].is_object(), "a FIS engine compiles to a flat plan");
+    let (_, err) = exits(&fzb(["lint", &fis]), 1);
+    assert!(err.contains("is an FIS file") && err.contains("fzb convert"), "{err}");
+    let (out, _) = exits(&fzb(["eval", &fis, "--set", "service=5"]), 0);
+    assert!(out.contains("tip = "), "{out}");
+    // FIS → FLL → FIS: each evaluates as the first.
+    let (fll, fis2) = (dir.path("tipper.fll"), dir.path("tipper2.fis"));
+    exits(&fzb(["convert", &fis, &fll]), 0);
+    exits(&fzb(["convert", &fll, &fis2]), 0);
+    for f in [&fll, &fis2] {
+        let (again, _) = exits(&fzb(["eval", f, "--set", "service=5"]), 0);
+        assert_eq!(again, out, "{f}");
+    }
+    let broken = dir.write("broken.fis", "[System]\nName='tipper'\nType='mamdani'\n");
+    for cmd in ["check", "compile", "eval"] {
+        let (_, err) = exits(&fzb([cmd, &broken]), 1);
+        assert!(err.contains("I0"), "{cmd}: {err}");
         assert!(!err.contains("E0"), "{cmd}: no .fzb syntax error: {err}");
     }
     let txt = dir.write("notes.txt", "hello\n");
@@ -410,6 +429,37 @@ fn every_command_says_which_format_a_file_is() {
         );
     }
 }
+
+const TIPPER_FIS: &str = "[System]
+Name='tipper'
+Type='mamdani'
+NumInputs=1
+NumOutputs=1
+NumRules=2
+AndMethod='min'
+OrMethod='max'
+ImpMethod='min'
+AggMethod='max'
+DefuzzMethod='centroid'
+
+[Input1]
+Name='service'
+Range=[0 10]
+NumMFs=2
+MF1='poor':'gaussmf',[1.5 0]
+MF2='good':'gaussmf',[1.5 10]
+
+[Output1]
+Name='tip'
+Range=[0 30]
+NumMFs=2
+MF1='cheap':'trimf',[0 5 10]
+MF2='generous':'trimf',[20 25 30]
+
+[Rules]
+1, 1 (1) : 1
+2, 2 (1) : 1
+";
 
 // ------------------------------------------------------------------ item 13: reference data
 

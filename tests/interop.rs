@@ -106,6 +106,7 @@ const CASES: &[(&str, &str, &str, bool)] = &[
     ("fll_no_defuzzifier", "a.fll", ENGINE_NO_DEFUZZIFIER, false),
     ("fll_no_aggregation", "a.fll", ENGINE_NO_AGGREGATION, false),
     ("fll_weighted_automatic_mixed", "a.fll", TSUKAMOTO_TRIANGLE, false),
+    ("fis_problems", "a.fis", FIS_PROBLEMS, false),
     ("fll_takagi_sugeno_skipped", "a.fll", ENGINE_HYBRID, true),
     ("fll_reads_skipped_output", "a.fll", ENGINE_HYBRID_READS_TS, true),
     (
@@ -275,6 +276,31 @@ OutputVariable: y
   term: peak Triangle 0 0.5 1
 RuleBlock: r
   rule: if x is t then y is up
+";
+
+/// A FIS file with a problem on most lines.
+const FIS_PROBLEMS: &str = "[System]
+Name='broken'
+NumInputs=2
+AndMethod='minimum'
+DefuzzMethod='centroid'
+Colour='blue'
+
+[Input1]
+Name='x'
+Range=[1 0]
+MF1='low':'trimff',[0 0 1]
+MF2='high':'trimf',[0 1]
+
+[Output1]
+Name='y'
+Range=[0 1]
+MF1='a':'linear',[1 2]
+
+[Rules]
+1 , 1 (1) : 3
+1.7 , 1 (1) : 1
+0 , 1 (1) : 1
 ";
 
 const ENGINE_HYBRID_READS_TS: &str = "Engine: hybrid
@@ -883,6 +909,8 @@ const SEEDS: &[(&str, &str)] = &[
     ("b.fll", ENGINE_HYBRID),
     ("c.fcl", FCL_RULE_SYNTAX),
     ("d.fcl", FCL_UNKNOWN_METHOD),
+    ("e.fll", SUGENO),
+    ("f.fis", FIS_PROBLEMS),
 ];
 
 /// Imports, and when an engine comes out: lowers, validates, evaluates and writes it.
@@ -906,6 +934,7 @@ fn exercise(name: &str, bytes: &[u8]) {
         let _ = interop::to_fll(&e);
         let _ = interop::to_fcl(&e, &i.sources);
         let _ = interop::to_fzb(&e, &i.sources, name);
+        let _ = interop::to_fis(&e);
     }
 }
 
@@ -913,8 +942,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
 
     #[test]
-    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400), fcl in any::<bool>()) {
-        exercise(if fcl { "r.fcl" } else { "r.fll" }, &bytes);
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400), format in 0..3usize) {
+        exercise(["r.fll", "r.fcl", "r.fis"][format], &bytes);
     }
 
     #[test]
@@ -945,6 +974,9 @@ fn reference_files_mutated_never_panic() {
         "fuzzylite/examples/hybrid/tipper.fll",
         "fcl/jFuzzyLogic/fcl/robot.fcl",
         "fuzzylite/examples/mamdani/Laundry.fcl",
+        "fuzzylite-sugeno/examples/takagi-sugeno/approximation.fll",
+        "fuzzylite-sugeno/examples/takagi-sugeno/matlab/juggler.fis",
+        "fuzzylite-sugeno/examples/tsukamoto/tsukamoto.fcl",
     ];
     for f in files {
         let text = std::fs::read(r.join(f)).unwrap();

@@ -374,3 +374,94 @@ fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
     let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
     assert!(failed.is_empty(), "beyond tolerance: {failed:?}");
 }
+
+/// The reference engines whose FIS form cannot say what their FLL says, and why; the importer
+/// refuses them (its diagnostics are printed).
+const FIS_REFUSED: [(&str, &str); 5] = [
+    ("fuzzylite/examples/hybrid/ObstacleAvoidance.fis", "one defuzzifier for every output (a hybrid engine)"),
+    ("fuzzylite/examples/hybrid/tipper.fis", "one defuzzifier for every output (a hybrid engine)"),
+    ("fuzzylite/examples/mamdani/Laundry.fis", "chaining: rules on outputs"),
+    ("fuzzylite/examples/mamdani/SimpleDimmerChained.fis", "chaining: rules on outputs"),
+    ("fuzzylite/examples/mamdani/SimpleDimmerInverse.fis", "chaining: rules on outputs"),
+];
+
+/// Every `.fis` beside an `.fll` (fuzzylite 6's exports) evaluates like the `.fll`: as read,
+/// within 1e-6 of the `.fld` where FIS expresses the whole engine; where the FLL has settings FIS
+/// has no place for (a resolution, `lock-previous`, a default), the table says so and the
+/// engine read from FIS, given those settings of the FLL, is within 1e-6. The rest are refused
+/// with a diagnostic ([`FIS_REFUSED`]).
+#[test]
+fn fis_files_evaluate_like_their_fll() {
+    let Some(r) = reference() else { return };
+    let options = ImportOptions { compat: Compat::Fuzzylite6, skip_takagi_sugeno: false };
+    let mut rows = Vec::new();
+    let mut refused = Vec::new();
+    let mut count = 0;
+    for dir in ["fuzzylite/examples", "fuzzylite-sugeno/examples"] {
+        let base = r.join(dir);
+        for fis in files(&base, "fis").into_iter().filter(|f| f.with_extension("fll").exists()) {
+            count += 1;
+            let example = format!("{dir}/{}", fis.strip_prefix(&base).unwrap().display());
+            let read = |bytes: &[u8], format| interop::import(&example, bytes, format, &options);
+            let fll = read(&std::fs::read(fis.with_extension("fll")).unwrap(), Format::Fll);
+            let fll = fll.engine.expect("the .fll imports");
+            let table = read_table(&fis.with_extension("fld"));
+            // fuzzylite's FIS export, then fzb's own FIS of the FLL.
+            let (ours, diags) = interop::to_fis(&fll);
+            let writer_refuses = diags.iter().any(|d| d.severity == Severity::Error);
+            let expected = FIS_REFUSED.iter().any(|(e, _)| *e == example);
+            assert_eq!(writer_refuses, expected, "{example}: fzb's FIS writer says it cannot express it");
+            for (whose, bytes) in [("", std::fs::read(&fis).unwrap()), (" → fzb's FIS", ours.into_bytes())]
+            {
+                let imported = read(&bytes, Format::Fis);
+                let Some(mut engine) = imported.engine.clone() else {
+                    let why = fzb::render::short(&imported.diagnostics, &imported.sources);
+                    refused.push((format!("{example}{whose}"), why));
+                    continue;
+                };
+                let mut unsaid = Vec::new();
+                for (o, f) in engine.outputs.iter_mut().zip(&fll.outputs) {
+                    let d = &mut o.defuzzifier;
+                    if d.kind.weighted().is_none() && d.resolution != f.defuzzifier.resolution {
+                        unsaid.push(format!("resolution {}", f.defuzzifier.resolution));
+                        d.resolution = f.defuzzifier.resolution;
+                    }
+                    if o.lock_previous != f.lock_previous {
+                        unsaid.push("lock-previous".to_string());
+                        o.lock_previous = f.lock_previous;
+                    }
+                    if o.default.to_bits() != f.default.to_bits() {
+                        unsaid.push(format!("default {}", f.default));
+                        o.default = f.default;
+                    }
+                }
+                unsaid.dedup();
+                let plan = interop::to_plan(&engine, &imported.sources, "engine");
+                let example = match unsaid.is_empty() {
+                    true => format!("{example}{whose}"),
+                    false => format!("{example}{whose} + the FLL's {}", unsaid.join(", ")),
+                };
+                rows.push(Row {
+                    tolerance: Some(1e-6),
+                    compat: "fuzzylite6",
+                    errors: max_errors(plan, &table),
+                    example,
+                });
+            }
+        }
+    }
+    print_table("MATLAB FIS (fuzzylite 6's exports) vs the .fld of their .fll", &rows);
+    for (example, why) in &refused {
+        let reason =
+            FIS_REFUSED.iter().find(|(e, _)| example.starts_with(e)).map_or("UNEXPECTED", |(_, r)| r);
+        println!("{example}: not read, FIS cannot express it ({reason}):\n{why}");
+    }
+    assert_eq!(count, 33, "a .fis beside 33 .fll files");
+    let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
+    assert!(failed.is_empty(), "beyond tolerance: {failed:?}");
+    let names: Vec<&str> = refused.iter().map(|(e, _)| e.as_str()).filter(|e| !e.ends_with("FIS")).collect();
+    assert_eq!(names, FIS_REFUSED.map(|(e, _)| e), "refused");
+    let ours: Vec<&str> = refused.iter().map(|(e, _)| e.as_str()).filter(|e| e.ends_with("FIS")).collect();
+    let expected: Vec<String> = FIS_REFUSED.iter().map(|(e, _)| format!("{e} → fzb's FIS")).collect();
+    assert_eq!(ours, expected, "fzb's FIS of the same engines is refused as fuzzylite's is");
+}

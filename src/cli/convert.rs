@@ -87,7 +87,7 @@ pub(super) fn load_engine_plan(
         return Err(fail(why));
     }
     match Format::of_path(path) {
-        Some(f @ (Format::Fll | Format::Fcl)) => {
+        Some(f @ (Format::Fll | Format::Fcl | Format::Fis)) => {
             if hierarchy.is_some() {
                 return Err(fail(format!(
                     "`--hierarchy` selects a hierarchy of a .fzb file; `{path}` is {}",
@@ -106,17 +106,14 @@ pub fn run(args: &ConvertArgs) -> ExitCode {
     let out = args.diagnostics.output();
     let (Some(from), Some(to)) = (Format::of_path(&args.input), Format::of_path(&args.output)) else {
         let bad = if Format::of_path(&args.input).is_none() { &args.input } else { &args.output };
-        if super::formats::kind(bad) == super::formats::Kind::Fis {
-            return fail(super::formats::refusal(bad, "convert", true).unwrap_or_default());
-        }
-        return fail(format!("`{bad}`: the extension must be .fzb, .fll or .fcl"));
+        return fail(format!("`{bad}`: the extension must be .fzb, .fll, .fcl or .fis"));
     };
     if from == to && from == Format::Fzb {
         return fail("both files are .fzb: nothing to convert");
     }
     let mut warnings = Vec::new();
     let (engine, sources) = match from {
-        Format::Fll | Format::Fcl => {
+        Format::Fll | Format::Fcl | Format::Fis => {
             if args.hierarchy.is_some() {
                 return fail(format!(
                     "`--hierarchy` selects a hierarchy of a .fzb file; `{}` is {}",
@@ -153,6 +150,7 @@ pub fn run(args: &ConvertArgs) -> ExitCode {
     let (text, mut diags) = match to {
         Format::Fll => interop::to_fll(&engine),
         Format::Fcl => interop::to_fcl(&engine, &sources),
+        Format::Fis => interop::to_fis(&engine),
         Format::Fzb => interop::to_fzb(&engine, &sources, &args.input),
     };
     warnings.append(&mut diags);

@@ -1,8 +1,7 @@
 //! Which kind of file a command was given, from its extension (issue 18, item 5): a `.fzb`
-//! source, an FLL or FCL engine (which `check`, `compile`, `eval` and `convert` read through the
-//! importers), a MATLAB `.fis` file (not read yet: said so, never a `.fzb` syntax error), or an
-//! unknown extension (the message names the formats). A path without an extension is read as
-//! `.fzb`, as before.
+//! source, an FLL, FCL or MATLAB FIS engine (which `check`, `compile`, `eval` and `convert` read
+//! through the importers), or an unknown extension (the message names the formats). A path
+//! without an extension is read as `.fzb`, as before.
 
 use fzb::interop::Format;
 
@@ -10,27 +9,25 @@ use fzb::interop::Format;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Kind {
     Fzb,
-    /// FLL or FCL.
+    /// FLL, FCL or FIS.
     Engine(Format),
-    Fis,
     Unknown,
 }
 
 /// The kind of `path`.
 pub(super) fn kind(path: &str) -> Kind {
-    let Some(ext) = std::path::Path::new(path).extension().and_then(|e| e.to_str()) else {
+    if std::path::Path::new(path).extension().is_none() {
         return Kind::Fzb;
-    };
-    match (Format::of_path(path), ext.to_ascii_lowercase().as_str()) {
-        (Some(Format::Fzb), _) => Kind::Fzb,
-        (Some(f), _) => Kind::Engine(f),
-        (None, "fis") => Kind::Fis,
-        (None, _) => Kind::Unknown,
+    }
+    match Format::of_path(path) {
+        Some(Format::Fzb) => Kind::Fzb,
+        Some(f) => Kind::Engine(f),
+        None => Kind::Unknown,
     }
 }
 
 /// The formats fzb reads, for messages.
-pub(super) const FORMATS: &str = ".fzb (a hierarchy), .fll (fuzzylite's FLL) and .fcl (IEC 61131-7 FCL); `fzb eval` also reads a compiled PLAN.json";
+pub(super) const FORMATS: &str = ".fzb (a hierarchy), .fll (fuzzylite's FLL), .fcl (IEC 61131-7 FCL) and .fis (MATLAB's Fuzzy Logic Toolbox); `fzb eval` also reads a compiled PLAN.json";
 
 /// Why `path` cannot be read as source by `command`, or `None` when it can (a `.fzb` file, or
 /// an engine when `engines` is true).
@@ -42,10 +39,6 @@ pub(super) fn refusal(path: &str, command: &str, engines: bool) -> Option<String
             "`{path}` is an {} file; `fzb {command}` reads .fzb sources: use `fzb convert {path} OUT.fzb` \
              first, or `fzb eval {path}` / `fzb check {path}` to run or check it as it is",
             f.name()
-        )),
-        Kind::Fis => Some(format!(
-            "`{path}` is a MATLAB Fuzzy Logic Toolbox file (FIS), which fzb does not read yet; save the \
-             system as FLL or FCL (fuzzylite imports FIS), then use `fzb convert` or `fzb eval`"
         )),
         Kind::Unknown => Some(format!("`{path}`: unknown extension; fzb reads {FORMATS}")),
     }
@@ -60,7 +53,7 @@ mod tests {
         assert_eq!(kind("a.fzb"), Kind::Fzb);
         assert_eq!(kind("/proc/self/status"), Kind::Fzb);
         assert_eq!(kind("a.FLL"), Kind::Engine(Format::Fll));
-        assert_eq!(kind("a.fis"), Kind::Fis);
+        assert_eq!(kind("a.fis"), Kind::Engine(Format::Fis));
         assert_eq!(kind("a.txt"), Kind::Unknown);
         assert!(refusal("a.fll", "lint", false).unwrap().contains("FLL file"));
         assert!(refusal("a.fll", "check", true).is_none());

@@ -227,7 +227,7 @@ fn check(files: &[String], output: &DiagnosticOutput) -> ExitCode {
                 }
                 continue;
             }
-            formats::Kind::Fis | formats::Kind::Unknown => {
+            formats::Kind::Unknown => {
                 eprintln!("error: {}", formats::refusal(path, "check", true).unwrap_or_default());
                 failed = true;
                 continue;

@@ -3,13 +3,14 @@
 //! Both importers produce an [`Engine`]; it is lowered to a flat plan (`lower`), written as FLL,
 //! FCL or `.fzb` (`fll`, `fcl`, `fzb_out`), and raised back from a plan (`raise`) for export.
 //! Invariant once an importer returns it without errors: every variable and term index is
-//! valid, ranges are finite with `min < max`, and every output a rule concludes is Mamdani
-//! (its terms are membership functions). Spans point into the source for later diagnostics
+//! valid, ranges are finite with `min < max` (`min == max` for weighted outputs), and an
+//! output's terms fit its defuzzifier (membership functions of `x` for integral ones; for
+//! weighted ones Takagi-Sugeno terms or monotonic terms, as its type says). Spans point into the source for later diagnostics
 //! (`None` for engines raised from a plan).
 
 use crate::membership::Shape;
 use crate::operators::{Hedge, SNorm, TNorm};
-use crate::plan::{Activation, Compat, FlatDefuzzifier};
+use crate::plan::{Activation, Compat, FlatDefuzzifier, Weighted};
 use crate::source::Span;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -156,11 +157,54 @@ pub struct Conclusion {
     pub span: Option<Span>,
 }
 
+impl Variable {
+    /// An enabled variable without range (`nan`), lock or terms yet.
+    pub(super) fn new(name: String, span: Option<Span>) -> Variable {
+        Variable {
+            name,
+            span,
+            description: None,
+            enabled: true,
+            min: f64::NAN,
+            max: f64::NAN,
+            lock_range: false,
+            terms: Vec::new(),
+        }
+    }
+}
+
 impl Engine {
     pub fn variable(&self, v: VarRef) -> &Variable {
         match v {
             VarRef::Input(i) => &self.inputs[i as usize],
             VarRef::Output(i) => &self.outputs[i as usize].var,
         }
+    }
+}
+
+/// A Takagi-Sugeno term: a constant, linear, or a function reading the engine's variables.
+pub(super) fn reads_variables(shape: &Shape) -> bool {
+    match shape {
+        Shape::Constant { .. } | Shape::Linear { .. } => true,
+        Shape::Function { expr } => {
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            leaves.iter().any(|l| *l != crate::math::Leaf::X)
+        }
+        _ => false,
+    }
+}
+
+/// fuzzylite's `Automatic` type of a weighted output: Takagi-Sugeno when every term is
+/// `Constant`, `Linear` or `Function`, Tsukamoto when every term is monotonic.
+pub(super) fn automatic(terms: &[Term]) -> Option<Weighted> {
+    let sugeno =
+        |t: &Term| matches!(t.shape, Shape::Function { .. } | Shape::Constant { .. } | Shape::Linear { .. });
+    if terms.iter().all(sugeno) {
+        Some(Weighted::TakagiSugeno)
+    } else if terms.iter().all(|t| t.shape.is_monotonic()) {
+        Some(Weighted::Tsukamoto)
+    } else {
+        None
     }
 }

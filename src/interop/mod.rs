@@ -1,9 +1,10 @@
-//! Interoperability with the fuzzy-logic ecosystem: fuzzylite's FLL and FLD, IEC 61131-7 FCL.
+//! Interoperability with the fuzzy-logic ecosystem: fuzzylite's FLL and FLD, IEC 61131-7 FCL,
+//! MATLAB's FIS.
 //!
-//! Reading: [`import`] turns FLL or FCL text into an [`ir::Engine`] (every problem a diagnostic
+//! Reading: [`import`] turns FLL, FCL or FIS text into an [`ir::Engine`] (every problem a diagnostic
 //! with an `I…` code, see [`codes`]), and [`to_plan`] lowers it to a flat [`Plan`] that the
 //! engine runs with fuzzylite's semantics (`plan::Flat`). Writing: an engine is written as FLL,
-//! FCL or `.fzb` text, and [`from_plan`] raises a `.fzb` hierarchy's plan (a single-ruleset
+//! FCL, FIS or `.fzb` text, and [`from_plan`] raises a `.fzb` hierarchy's plan (a single-ruleset
 //! engine) to an engine for export. [`fld`] reads and writes FuzzyLite Datasets. docs/interop.md
 //! documents formats, semantics and what each conversion cannot express. No I/O here.
 
@@ -14,6 +15,7 @@ mod budget;
 pub(crate) mod codes;
 mod expr;
 mod fcl;
+mod fis;
 pub mod fld;
 mod fll;
 mod fzb_out;
@@ -38,16 +40,19 @@ pub enum Format {
     Fzb,
     Fll,
     Fcl,
+    /// MATLAB's Fuzzy Logic Toolbox `.fis`.
+    Fis,
 }
 
 impl Format {
-    /// By file extension (`.fzb`, `.fll`, `.fcl`, any case).
+    /// By file extension (`.fzb`, `.fll`, `.fcl`, `.fis`, any case).
     pub fn of_path(path: &str) -> Option<Format> {
         let ext = std::path::Path::new(path).extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "fzb" => Some(Format::Fzb),
             "fll" => Some(Format::Fll),
             "fcl" => Some(Format::Fcl),
+            "fis" => Some(Format::Fis),
             _ => None,
         }
     }
@@ -57,6 +62,7 @@ impl Format {
             Format::Fzb => ".fzb",
             Format::Fll => "FLL",
             Format::Fcl => "FCL",
+            Format::Fis => "FIS",
         }
     }
 }
@@ -72,7 +78,7 @@ pub struct ImportOptions {
     pub skip_takagi_sugeno: bool,
 }
 
-/// The result of reading an FLL or FCL file: its source, every diagnostic (sorted), and the
+/// The result of reading an FLL, FCL or FIS file: its source, every diagnostic (sorted), and the
 /// engine when there is no error.
 #[derive(Debug)]
 pub struct Imported {
@@ -81,7 +87,7 @@ pub struct Imported {
     pub engine: Option<ir::Engine>,
 }
 
-/// Reads `bytes` (the file `name`) as FLL or FCL. Never fails: problems are diagnostics.
+/// Reads `bytes` (the file `name`) as FLL, FCL or FIS. Never fails: problems are diagnostics.
 pub fn import(name: &str, bytes: &[u8], format: Format, options: &ImportOptions) -> Imported {
     let mut sources = SourceMap::new();
     let mut diags = Diagnostics::default();
@@ -102,6 +108,7 @@ pub fn import(name: &str, bytes: &[u8], format: Format, options: &ImportOptions)
             let engine = match format {
                 Format::Fll => fll::read(text, file, options, &mut diags),
                 Format::Fcl => fcl::read(text, file, options, &mut diags),
+                Format::Fis => fis::read(text, file, options, &mut diags),
                 Format::Fzb => None,
             };
             engine.and_then(|e| {
@@ -129,6 +136,11 @@ pub fn to_fll(engine: &ir::Engine) -> (String, Vec<Diagnostic>) {
 /// and errors at the engine's spans when it has them).
 pub fn to_fcl(engine: &ir::Engine, sources: &SourceMap) -> (String, Vec<Diagnostic>) {
     fcl::write::write(engine, sources)
+}
+
+/// MATLAB FIS text of an engine, and what FIS expresses only approximately or not at all.
+pub fn to_fis(engine: &ir::Engine) -> (String, Vec<Diagnostic>) {
+    fis::write::write(engine)
 }
 
 /// `.fzb` text of an engine, and what `.fzb` cannot express (errors) or changes (warnings).

@@ -89,6 +89,17 @@ pub(super) fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = 
     closest(name, candidates).map(|c| format!("did you mean `{c}`?"))
 }
 
+/// The message for a term `ty` of `n` parameters (and an optional height) given `found`.
+pub(super) fn parameter_count(ty: &str, n: usize, found: usize) -> String {
+    format!("`{ty}` takes {n} parameters (or {} with a height), found {found}", n + 1)
+}
+
+/// The message for a linear term `ty` of an engine with `inputs` inputs given `found`
+/// coefficients.
+pub(super) fn linear_count(ty: &str, inputs: usize, found: usize) -> String {
+    format!("`{ty}` takes a coefficient per input and a constant ({} at most), found {found}", inputs + 1)
+}
+
 /// Whether `name` is an identifier in the sense of FLL, FCL and `.fzb`.
 pub(super) fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();

@@ -2,19 +2,6 @@
 
 use super::*;
 
-/// A Takagi-Sugeno term: a constant, linear, or a function reading the engine's variables.
-fn reads_variables(shape: &Shape) -> bool {
-    match shape {
-        Shape::Constant { .. } | Shape::Linear { .. } => true,
-        Shape::Function { expr } => {
-            let mut leaves = Vec::new();
-            expr.leaves(&mut leaves);
-            leaves.iter().any(|l| *l != Leaf::X)
-        }
-        _ => false,
-    }
-}
-
 impl<'t> Parser<'t, '_> {
     pub(super) fn engine(&mut self) -> Engine {
         let mut engine = Engine {

@@ -179,8 +179,7 @@ impl<'t> Parser<'t, '_> {
                         let h = if p.len() > n { p[n] } else { 1.0 };
                         return numeric_shape(w, &p[..n]).map(|s| (s, h));
                     }
-                    let message =
-                        format!("`{w}` takes {n} parameters (or {} with a height), found {}", n + 1, p.len());
+                    let message = super::super::text::parameter_count(w, n, p.len());
                     self.error(C::BadTerm, message, at, "parameters");
                     return None;
                 }

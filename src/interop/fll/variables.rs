@@ -14,16 +14,7 @@ impl Reader<'_, '_> {
     pub(super) fn variable(&mut self, s: &Section<'_>, output: bool) -> OutputParts {
         let name = self.name_of(&s.header, "a variable");
         let at = s.header.value_at..s.header.value_at + s.header.value.len().max(1);
-        let mut var = Variable {
-            name,
-            span: Some(self.span(at.clone())),
-            description: None,
-            enabled: true,
-            min: f64::NAN,
-            max: f64::NAN,
-            lock_range: false,
-            terms: Vec::new(),
-        };
+        let mut var = Variable::new(name, Some(self.span(at.clone())));
         let mut parts = OutputParts { var: var.clone(), rest: Vec::new(), takagi_sugeno: Vec::new() };
         let mut seen = Vec::new();
         let mut range_seen = false;
@@ -142,11 +133,7 @@ impl Reader<'_, '_> {
                     return None;
                 }
                 if ty == "Linear" && p.len() > self.input_count + 1 {
-                    let message = format!(
-                        "`Linear` takes a coefficient per input and a constant ({} at most), found {}",
-                        self.input_count + 1,
-                        p.len()
-                    );
+                    let message = super::super::text::linear_count("Linear", self.input_count, p.len());
                     self.error(C::BadTerm, message, params_at, "parameters");
                     return None;
                 }
@@ -231,11 +218,7 @@ impl Reader<'_, '_> {
                 };
                 let p = self.params(rest)?;
                 if p.len() != n && p.len() != n + 1 {
-                    let message = format!(
-                        "`{ty}` takes {n} parameters (or {} with a height), found {}",
-                        n + 1,
-                        p.len()
-                    );
+                    let message = super::super::text::parameter_count(ty, n, p.len());
                     self.error(C::BadTerm, message, params_at, "parameters");
                     return None;
                 }
@@ -361,10 +344,8 @@ impl Reader<'_, '_> {
         let sugeno = |t: &Term| {
             matches!(t.shape, Shape::Function { .. } | Shape::Constant { .. } | Shape::Linear { .. })
         };
-        let kind = match ty {
+        let kind = match ty.or_else(|| automatic(terms)) {
             Some(k) => k,
-            None if terms.iter().all(sugeno) => Weighted::TakagiSugeno,
-            None if terms.iter().all(|t| t.shape.is_monotonic()) => Weighted::Tsukamoto,
             None => {
                 let (a, b) = (
                     terms.iter().find(|t| sugeno(t)).or(terms.first()),
