@@ -287,3 +287,40 @@ fn activation_highest_fires_only_the_strongest_rule() {
     let d = checked.diagnostics.iter().find(|d| d.code.as_str() == "E0501").expect("E0501");
     assert!(d.help.as_deref().unwrap_or("").contains("all, highest"), "{:?}", d.help);
 }
+
+/// A zero-order Takagi-Sugeno output in `.fzb`: `constant` terms under `weighted_average` are
+/// their values, weighted by DOA × activation. The heater at 25° (cold 0.75, cool 0.25): cold →
+/// `high = constant(9)`, cool → `low = constant(4)`, so (0.75 · 9 + 0.25 · 4) / 1.
+#[test]
+fn constant_terms_are_zero_order_takagi_sugeno() {
+    let path = format!("{}/examples/heater.fzb", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let sugeno = text
+        .replace("    off  = triangle(0, 0, 5);", "    off  = constant(0);")
+        .replace("    low  = triangle(0, 5, 10);", "    low  = constant(4);")
+        .replace("    high = triangle(5, 10, 10);", "    high = constant(9);")
+        .replace(
+            "    level full;\n}",
+            "    level full;\n    operators { defuzzifier = weighted_average; }\n}",
+        );
+    let plan = plan_of(&sugeno, None);
+    assert_eq!(plan.format_version, fzb::plan::WEIGHTED_FORMAT_VERSION, "a plan with constant terms");
+    let json = serde_json::to_string(&plan).unwrap();
+    let mut e = Engine::new(Plan::from_json(&json).expect("reads back"));
+    e.eval(&[25.0]).unwrap();
+    assert!((e.outputs()[0] - (0.75 * 9.0 + 0.25 * 4.0)).abs() < 1e-12, "{}", e.outputs()[0]);
+    // Under another defuzzifier, or read in a condition, a constant term is an error.
+    let centroid = sugeno.replace("defuzzifier = weighted_average", "defuzzifier = centroid");
+    let checked = fzb::check_source("test.fzb", &centroid);
+    let shown = fzb::render::short(&checked.diagnostics, &checked.sources);
+    assert!(shown.contains("E0505") && shown.contains("weighted_average"), "{shown}");
+    let read = sugeno
+        .replace(
+            "input temperature in [0, 100] {",
+            "input temperature in [0, 100] {\n    flat = constant(1);",
+        )
+        .replace("if temperature is cold then", "if temperature is flat then");
+    let checked = fzb::check_source("test.fzb", &read);
+    let shown = fzb::render::short(&checked.diagnostics, &checked.sources);
+    assert!(shown.contains("E0202") && shown.contains("not a membership function"), "{shown}");
+}

@@ -71,6 +71,11 @@ fn plan_of(path: &Path, options: &ImportOptions) -> Result<Plan, String> {
 
 /// Per output of the plan that the table has: the largest |computed − expected| (nan = nan).
 fn max_errors(plan: Plan, table: &fld::Table) -> Vec<(String, f64)> {
+    max_errors_where(plan, table, true)
+}
+
+/// [`max_errors`]; without `nan_rows`, rows where the table has `nan` (nothing fired) are left out.
+fn max_errors_where(plan: Plan, table: &fld::Table, nan_rows: bool) -> Vec<(String, f64)> {
     let inputs: Vec<usize> =
         plan.inputs.iter().map(|v| table.column(&plan.var(*v).name).expect("an input column")).collect();
     let outputs: Vec<(String, Option<usize>)> =
@@ -86,6 +91,9 @@ fn max_errors(plan: Plan, table: &fld::Table) -> Vec<(String, f64)> {
         for (k, (_, col)) in outputs.iter().enumerate() {
             let Some(c) = col else { continue };
             let (a, b) = (engine.outputs()[k], row[*c]);
+            if b.is_nan() && !nan_rows {
+                continue;
+            }
             let e = match (a.is_nan(), b.is_nan()) {
                 (true, true) => 0.0,
                 (false, false) if a == b => 0.0, // equal infinities too
@@ -370,6 +378,36 @@ fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
         }
     }
     assert_eq!(rows.len(), 88, "and two round trips each");
+    // Zero-order engines (constant terms) through .fzb: `weighted_average` over `constant` terms
+    // (where nothing fires fzb gives 0, not nan: those rows are left out).
+    let mut to_fzb = 0;
+    for fll_path in files(&base, "fll") {
+        let bytes = std::fs::read(&fll_path).unwrap();
+        let imported = interop::import("x.fll", &bytes, Format::Fll, &options);
+        let engine = imported.engine.expect("imports");
+        let (text, diags) = interop::to_fzb(&engine, &imported.sources, "x.fll");
+        if diags.iter().any(|d| d.severity == Severity::Error) {
+            continue;
+        }
+        to_fzb += 1;
+        let checked = fzb::check_source("x.fzb", &text);
+        let model = checked.model.unwrap_or_else(|| panic!("{text}"));
+        let plan = fzb::plan::compile_named(&model, &checked.sources, None).unwrap();
+        let table = read_table(&fll_path.with_extension("fld"));
+        let name = example(&fll_path);
+        // fzb's semantics are not fuzzylite 6's in two places (the converter warns): every rule
+        // fires (fuzzylite 6 skips degrees within 1e-6 of 0: `tanksg`, as `tank` under
+        // fuzzylite 8), and conclusions' hedges do not accumulate (`sugeno_tip_calculator`).
+        let tolerance = match name.as_str() {
+            "takagi-sugeno/matlab/tanksg" => Some(1e-5),
+            "takagi-sugeno/octave/sugeno_tip_calculator" => None,
+            _ => Some(1e-6),
+        };
+        let example = format!("{name} → fzb's .fzb (fired rows)");
+        rows.push(Row { tolerance, compat: "fzb", errors: max_errors_where(plan, &table, false), example });
+    }
+    print_table("zero-order Takagi-Sugeno engines through .fzb", &rows[88..]);
+    assert_eq!(to_fzb, 5, "the engines with only constant terms");
     print_table("fuzzylite 6 Takagi-Sugeno and Tsukamoto examples (FLL, then FCL) vs their .fld", &rows);
     let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
     assert!(failed.is_empty(), "beyond tolerance: {failed:?}");

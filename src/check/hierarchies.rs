@@ -270,6 +270,26 @@ impl Checker<'_> {
                     s.defuzzifier.unwrap_or(Defuzzifier::CenterOfSums),
                     s.resolution.unwrap_or(DEFAULT_RESOLUTION),
                 );
+                let constant =
+                    self.model.var(var).terms.iter().find(|t| matches!(t.shape, Shape::Constant { .. }));
+                if let (Some(t), false) = (constant, d == Defuzzifier::WeightedAverage) {
+                    let d = Diagnostic::error(
+                        CheckCode::ConflictingOutput,
+                        format!(
+                            "`{}` has the constant (Takagi-Sugeno) term `{}` but is defuzzified by {} in `{}`",
+                            self.model.var(var).name,
+                            t.name,
+                            d.keyword(),
+                            beh.name
+                        ),
+                        rs.span,
+                        "this ruleset",
+                    )
+                    .with_label(t.span, "a constant term")
+                    .with_help("constant terms are values, not membership functions: set `defuzzifier = weighted_average;`");
+                    self.diags.push(d);
+                    ok = false;
+                }
                 match seen.iter().find(|x| x.0 == var) {
                     Some((_, d0, r0, span0, who)) if (*d0, *r0) != (d, r) => {
                         let d = Diagnostic::error(

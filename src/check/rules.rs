@@ -56,6 +56,19 @@ impl Checker<'_> {
                     }
                 }
                 let term = self.term_of(var, &p.term)?;
+                let t = &self.model.var(var).terms[term.0 as usize];
+                if matches!(t.shape, Shape::Constant { .. }) {
+                    let d = Diagnostic::error(
+                        CheckCode::BadShape,
+                        format!("`{}` is a constant (Takagi-Sugeno) term, not a membership function", t.name),
+                        p.term.span,
+                        "read in a condition",
+                    )
+                    .with_label(t.span, "declared here")
+                    .with_help("constant terms are the values of `weighted_average` outputs; conditions read membership functions");
+                    self.diags.push(d);
+                    return None;
+                }
                 Antecedent::Is { var, hedges: p.hedges.clone(), term, span: p.span }
             }
             ast::Antecedent::Not(inner, _) => Antecedent::Not(Box::new(self.antecedent(inner, reads)?)),

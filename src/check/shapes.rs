@@ -11,7 +11,7 @@ use crate::membership::{SHAPES, ShapeKind};
 
 /// Every shape name, numeric or not.
 pub(crate) fn all_names() -> impl Iterator<Item = &'static str> {
-    SHAPES.iter().map(|k| k.name).chain(["points", "function"])
+    SHAPES.iter().map(|k| k.name).chain(["points", "function", "constant"])
 }
 
 pub(crate) fn params_of(name: &str) -> Option<&'static [&'static str]> {

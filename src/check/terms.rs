@@ -84,6 +84,19 @@ impl Checker<'_> {
                 };
                 Shape::Function { expr: self.lower(e, ExprCtx::Function, None)? }
             }
+            // A Takagi-Sugeno term (zero order): its value, for `weighted_average` outputs.
+            "constant" => {
+                let [ast::ShapeArg::Expr(e)] = t.args.as_slice() else {
+                    self.error(
+                        CheckCode::BadShape,
+                        "`constant` takes one number",
+                        t.args_span,
+                        "expected `constant(VALUE)`",
+                    );
+                    return None;
+                };
+                Shape::Constant { value: self.constant(e)? }
+            }
             "points" => {
                 let mut pts = Vec::new();
                 for a in &t.args {

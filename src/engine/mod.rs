@@ -777,7 +777,12 @@ impl Engine {
         if spec.defuzzifier == Defuzzifier::WeightedAverage {
             for a in &self.active {
                 let t = &self.plan.terms[a.term as usize];
-                let centroid = if t.moments.0 > 0.0 { t.moments.1 / t.moments.0 } else { 0.0 };
+                // A constant (Takagi-Sugeno) term's value; any other term's sampled centroid.
+                let centroid = match t.shape {
+                    crate::membership::Shape::Constant { value } => value,
+                    _ if t.moments.0 > 0.0 => t.moments.1 / t.moments.0,
+                    _ => 0.0,
+                };
                 acc.w0 += weight * a.degree;
                 acc.w1 += weight * a.degree * centroid;
             }

@@ -38,7 +38,16 @@ fn shape(s: &Shape) -> Result<String, String> {
             let list: Vec<String> = pts.iter().map(|(x, y)| format!("({}, {})", num(*x), num(*y))).collect();
             Ok(format!("points({})", list.join(", ")))
         }
-        Shape::Function { expr } => Ok(format!("function({})", expr::to_text(expr))),
+        Shape::Function { expr } => {
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            if leaves.iter().any(|l| *l != crate::math::Leaf::X) {
+                return Err("a function of the engine's variables (Takagi-Sugeno) has no .fzb form".into());
+            }
+            Ok(format!("function({})", expr::to_text(expr)))
+        }
+        Shape::Constant { value } => Ok(format!("constant({})", num(*value))),
+        Shape::Linear { .. } => Err("a `Linear` term has no .fzb form (only `constant` terms do)".into()),
         numeric => {
             let (kind, p) = numeric.numeric().ok_or("not a numeric shape")?;
             kind.check(&p).map_err(|e| format!("`{}` is invalid ({})", kind.name, e.message))?;
@@ -271,7 +280,20 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: COGS (center of gravity of singletons) has no .fzb defuzzifier", o.var.name),
             );
         }
-        if let Some(kind) = d.kind.weighted() {
+        // Zero-order Takagi-Sugeno (constant terms, weighted average) is .fzb's `weighted_average`
+        // over `constant` terms; the terms say what else cannot be written.
+        let zero_order = d.kind == FlatDefuzzifier::WeightedAverage(Weighted::TakagiSugeno)
+            && o.var.terms.iter().all(|t| {
+                matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. })
+            });
+        if o.var.min == o.var.max {
+            err(
+                &mut diags,
+                o.var.span,
+                format!("`{}`: .fzb universes are intervals, not the point {}", o.var.name, num(o.var.min)),
+            );
+        }
+        if let (Some(kind), false) = (d.kind.weighted(), zero_order) {
             err(
                 &mut diags,
                 o.var.span,
@@ -356,17 +378,17 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
             }
         }
         if reads.is_empty() {
-            reads.push(&e.inputs[0].name);
+            reads.extend(e.inputs.first().map(|v| v.name.as_str()));
         }
         let outputs: Vec<&str> = outs.iter().map(|o| e.outputs[*o].var.name.as_str()).collect();
         let _ = writeln!(w, "primitive {name} {{");
         let _ = writeln!(w, "    inputs {};", reads.join(", "));
         let _ = writeln!(w, "    outputs {};", outputs.join(", "));
         let defuzzifier = match first.defuzzifier.kind {
-            FlatDefuzzifier::Centroid
-            | FlatDefuzzifier::Singletons
-            | FlatDefuzzifier::WeightedAverage(_)
-            | FlatDefuzzifier::WeightedSum(_) => "centroid",
+            FlatDefuzzifier::Centroid | FlatDefuzzifier::Singletons | FlatDefuzzifier::WeightedSum(_) => {
+                "centroid"
+            }
+            FlatDefuzzifier::WeightedAverage(_) => "weighted_average",
             FlatDefuzzifier::Bisector => {
                 warn(
                     &mut diags,
@@ -422,7 +444,12 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
         }
         let _ = writeln!(w, "    }}\n}}\n");
     }
-    let input = &e.inputs[0];
+    // The level rule reads an input with a term (inputs read only by Takagi-Sugeno terms have
+    // none).
+    let Some(input) = e.inputs.iter().find(|v| !v.terms.is_empty()) else {
+        err(&mut diags, None, "no input has a term for the root composite's level rule to read".into());
+        return (s, diags);
+    };
     let _ = writeln!(w, "composite {root} {{");
     if children.is_empty() {
         err(

@@ -78,6 +78,10 @@ fn gaps(ctx: &mut Ctx<'_>, part: &Partition, what: &str, span: Span) {
 
 fn never_full(ctx: &mut Ctx<'_>, part: &Partition, terms: &[Term], what: &str) {
     for (t, term) in terms.iter().enumerate() {
+        // A constant (Takagi-Sugeno) term is a value, not a membership function.
+        if matches!(term.shape, crate::membership::Shape::Constant { .. }) {
+            continue;
+        }
         let (peak, at, _) = part.max(t, term.height);
         let method = part.max_method(t, &term.shape);
         if peak >= 1.0 - FULL_TOLERANCE {

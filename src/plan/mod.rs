@@ -47,9 +47,10 @@ pub const FLAT_FORMAT_VERSION: u32 = 2;
 /// rule refuses the plan instead.
 pub const HIGHEST_FORMAT_VERSION: u32 = 3;
 
-/// The format of flat plans with a Takagi-Sugeno or Tsukamoto output (a weighted defuzzifier,
-/// `constant`/`linear` terms, functions of the engine's variables): format 2 plus those, so that
-/// an fzb which cannot run them refuses the plan instead.
+/// The format of plans with Takagi-Sugeno or Tsukamoto outputs: flat plans with a weighted
+/// defuzzifier (`constant`/`linear` terms, functions of the engine's variables), and hierarchy
+/// plans with `constant` terms (formats 2 and 3 plus those), so that an fzb which cannot run them
+/// refuses the plan instead.
 pub const WEIGHTED_FORMAT_VERSION: u32 = 4;
 
 /// Every plan format this fzb reads.
@@ -378,6 +379,8 @@ impl Plan {
             } else {
                 FLAT_FORMAT_VERSION
             }
+        } else if self.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. })) {
+            WEIGHTED_FORMAT_VERSION
         } else if self.rulesets.iter().any(|r| r.operators.activation == RuleActivation::Highest) {
             HIGHEST_FORMAT_VERSION
         } else {

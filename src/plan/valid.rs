@@ -14,6 +14,7 @@ use super::{BehaviorKind, Plan, Purpose, Target, Term, Weighted};
 use crate::limits::{self, MAX_PLAN_SAMPLES};
 use crate::math::Leaf;
 use crate::membership::Shape;
+use crate::operators::Defuzzifier;
 
 /// A plan that passed [`Plan::validate`]: every index is in range and every number is one the
 /// engine can use. Read it through `Deref`; change it only by unwrapping and validating again.
@@ -118,7 +119,14 @@ pub(super) fn numbers(plan: &Plan) -> Result<(), String> {
         }
         // Imported (flat) plans keep fuzzylite's terms, whose parameters may be infinite.
         let shape_fits = match &plan.flat {
-            None => shape_ok(&t.shape) && fzb_rules_hold(&t.shape) && !sugeno_only(&t.shape),
+            // Constant terms value `weighted_average` outputs (`linear` is flat plans' only).
+            None => match &t.shape {
+                Shape::Constant { value } => {
+                    let spec = plan.variables[t.var as usize].output.as_ref();
+                    value.is_finite() && spec.is_some_and(|o| o.defuzzifier == Defuzzifier::WeightedAverage)
+                }
+                shape => shape_ok(shape) && fzb_rules_hold(shape) && !sugeno_only(shape),
+            },
             Some(flat) => {
                 let k = plan.outputs.iter().position(|v| *v == t.var);
                 let weighted = k.and_then(|k| flat.outputs[k].defuzzifier.weighted());
