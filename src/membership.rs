@@ -479,6 +479,20 @@ impl Shape {
         }
     }
 
+    /// A Takagi-Sugeno term: a value rather than a membership function (`constant`, `linear`, or
+    /// a function reading variables besides `x`).
+    pub fn is_takagi_sugeno(&self) -> bool {
+        match self {
+            Shape::Constant { .. } | Shape::Linear { .. } => true,
+            Shape::Function { expr } => {
+                let mut leaves = Vec::new();
+                expr.leaves(&mut leaves);
+                leaves.iter().any(|l| *l != Leaf::X)
+            }
+            _ => false,
+        }
+    }
+
     /// Whether the shape is monotonic, so that a Tsukamoto defuzzifier can invert it
     /// ([`Shape::tsukamoto`]): fuzzylite's `Ramp`, `Sigmoid`, `SShape`, `ZShape`, `Concave`
     /// and (pyfuzzylite 8) `Arc`.

@@ -323,4 +323,11 @@ fn constant_terms_are_zero_order_takagi_sugeno() {
     let checked = fzb::check_source("test.fzb", &read);
     let shown = fzb::render::short(&checked.diagnostics, &checked.sources);
     assert!(shown.contains("E0202") && shown.contains("not a membership function"), "{shown}");
+    // First order: an output's function term may read inputs (its value at the current state).
+    let linear = sugeno.replace("    high = constant(9);", "    high = function(0.3 * temperature + 1);");
+    let plan = plan_of(&linear, None);
+    let mut e = Engine::new(plan.validated().unwrap());
+    e.eval(&[25.0]).unwrap();
+    let expected = 0.75 * (0.3 * 25.0 + 1.0) + 0.25 * 4.0;
+    assert!((e.outputs()[0] - expected).abs() < 1e-12, "{} vs {expected}", e.outputs()[0]);
 }

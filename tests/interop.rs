@@ -1028,7 +1028,8 @@ fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
     let ts = (0.25 * 0.5 + 0.75 * -0.25 + 0.75 * 2.25) / (0.25 + 0.75 + 0.75);
     assert!((engine.outputs()[0] - ts).abs() < 1e-12, "{}", engine.outputs()[0]);
     assert!((engine.outputs()[1] - 0.75 * (0.2 + 0.6 * 0.75)).abs() < 1e-12, "{}", engine.outputs()[1]);
-    // fzb's FLL and FCL of it read back to the same values; .fzb cannot express it.
+    // fzb's FLL and FCL of it read back to the same values; .fzb cannot express it (a Tsukamoto
+    // output, a one-point range).
     let i = import("sugeno.fll", SUGENO.as_bytes(), ImportOptions::default());
     let e = i.engine.unwrap();
     for (name, (text, diags)) in [("a.fll", interop::to_fll(&e)), ("a.fcl", interop::to_fcl(&e, &i.sources))]
@@ -1044,7 +1045,10 @@ fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
         assert_eq!(again.outputs(), engine.outputs(), "{name}:\n{text}");
     }
     let (_, diags) = interop::to_fzb(&e, &i.sources, "sugeno.fll");
-    assert!(diags.iter().any(|d| d.severity == Severity::Error && d.message.contains("Takagi-Sugeno")));
+    let errors: Vec<&str> =
+        diags.iter().filter(|d| d.severity == Severity::Error).map(|d| d.message.as_str()).collect();
+    assert!(errors.iter().any(|m| m.contains("no Tsukamoto outputs")), "{errors:?}");
+    assert!(errors.iter().any(|m| m.contains("intervals, not the point 0")), "{errors:?}");
     // Without the WeightedSum output FCL expresses it: COGS over fuzzylite's terms.
     let text = SUGENO.replace("WeightedSum Automatic", "WeightedAverage Automatic");
     let i = import("sugeno.fll", text.as_bytes(), ImportOptions::default());

@@ -74,8 +74,10 @@ fn max_errors(plan: Plan, table: &fld::Table) -> Vec<(String, f64)> {
     max_errors_where(plan, table, true)
 }
 
-/// [`max_errors`]; without `nan_rows`, rows where the table has `nan` (nothing fired) are left out.
+/// [`max_errors`]; without `nan_rows`, rows where the table has `nan` (nothing fired) are left
+/// out and expected values are clamped into the output's universe (as `.fzb` outputs are).
 fn max_errors_where(plan: Plan, table: &fld::Table, nan_rows: bool) -> Vec<(String, f64)> {
+    let ranges: Vec<(f64, f64)> = plan.outputs.iter().map(|v| (plan.var(*v).min, plan.var(*v).max)).collect();
     let inputs: Vec<usize> =
         plan.inputs.iter().map(|v| table.column(&plan.var(*v).name).expect("an input column")).collect();
     let outputs: Vec<(String, Option<usize>)> =
@@ -90,9 +92,12 @@ fn max_errors_where(plan: Plan, table: &fld::Table, nan_rows: bool) -> Vec<(Stri
         engine.eval(&x).expect("evaluates");
         for (k, (_, col)) in outputs.iter().enumerate() {
             let Some(c) = col else { continue };
-            let (a, b) = (engine.outputs()[k], row[*c]);
+            let (a, mut b) = (engine.outputs()[k], row[*c]);
             if b.is_nan() && !nan_rows {
                 continue;
+            }
+            if !nan_rows {
+                b = b.clamp(ranges[k].0, ranges[k].1);
             }
             let e = match (a.is_nan(), b.is_nan()) {
                 (true, true) => 0.0,
@@ -378,36 +383,53 @@ fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
         }
     }
     assert_eq!(rows.len(), 88, "and two round trips each");
-    // Zero-order engines (constant terms) through .fzb: `weighted_average` over `constant` terms
-    // (where nothing fires fzb gives 0, not nan: those rows are left out).
+    // Takagi-Sugeno engines through .fzb: `weighted_average` over `constant` terms and functions
+    // of the inputs. fzb's semantics are fuzzylite 8's (every rule fires, conclusions' hedges
+    // do not accumulate) and `.fzb` clamps outputs into their universes and gives 0 where
+    // nothing fires: compared with the engine under `Compat::Fuzzylite8` on the FLD's inputs,
+    // clamped, where a rule fired.
     let mut to_fzb = 0;
+    let fuzzylite8 = ImportOptions { compat: Compat::Fuzzylite8, skip_takagi_sugeno: false };
     for fll_path in files(&base, "fll") {
         let bytes = std::fs::read(&fll_path).unwrap();
-        let imported = interop::import("x.fll", &bytes, Format::Fll, &options);
+        let imported = interop::import("x.fll", &bytes, Format::Fll, &fuzzylite8);
         let engine = imported.engine.expect("imports");
         let (text, diags) = interop::to_fzb(&engine, &imported.sources, "x.fll");
-        if diags.iter().any(|d| d.severity == Severity::Error) {
+        if let Some(d) = diags.iter().find(|d| d.severity == Severity::Error) {
+            println!("{}: no .fzb: {}", example(&fll_path), d.message);
             continue;
         }
         to_fzb += 1;
         let checked = fzb::check_source("x.fzb", &text);
         let model = checked.model.unwrap_or_else(|| panic!("{text}"));
         let plan = fzb::plan::compile_named(&model, &checked.sources, None).unwrap();
+        let flat = interop::to_plan(&engine, &imported.sources, "x");
         let table = read_table(&fll_path.with_extension("fld"));
-        let name = example(&fll_path);
-        // fzb's semantics are not fuzzylite 6's in two places (the converter warns): every rule
-        // fires (fuzzylite 6 skips degrees within 1e-6 of 0: `tanksg`, as `tank` under
-        // fuzzylite 8), and conclusions' hedges do not accumulate (`sugeno_tip_calculator`).
-        let tolerance = match name.as_str() {
-            "takagi-sugeno/matlab/tanksg" => Some(1e-5),
-            "takagi-sugeno/octave/sugeno_tip_calculator" => None,
-            _ => Some(1e-6),
-        };
-        let example = format!("{name} → fzb's .fzb (fired rows)");
-        rows.push(Row { tolerance, compat: "fzb", errors: max_errors_where(plan, &table, false), example });
+        let (mut a, mut b) = (Engine::new(plan.validated().unwrap()), Engine::new(flat.validated().unwrap()));
+        let columns: Vec<usize> =
+            a.plan().inputs.iter().map(|v| table.column(&a.plan().var(*v).name).unwrap()).collect();
+        let mut worst = 0.0f64;
+        for row in &table.rows {
+            let x: Vec<f64> = columns.iter().map(|c| row[*c]).collect();
+            a.eval(&x).unwrap();
+            b.eval(&x).unwrap();
+            for (k, &v) in a.plan().outputs.iter().enumerate() {
+                let (lo, hi) = (a.plan().var(v).min, a.plan().var(v).max);
+                if !b.outputs()[k].is_nan() {
+                    worst = worst.max((a.outputs()[k] - b.outputs()[k].clamp(lo, hi)).abs());
+                }
+            }
+        }
+        let name = format!("{} → fzb's .fzb (fired rows, clamped)", example(&fll_path));
+        rows.push(Row {
+            tolerance: Some(1e-9),
+            compat: "fuzzylite8",
+            errors: vec![("all".into(), worst)],
+            example: name,
+        });
     }
-    print_table("zero-order Takagi-Sugeno engines through .fzb", &rows[88..]);
-    assert_eq!(to_fzb, 5, "the engines with only constant terms");
+    print_table("Takagi-Sugeno engines through .fzb", &rows[88..]);
+    assert_eq!(to_fzb, 16, "every Takagi-Sugeno engine that .fzb expresses");
     print_table("fuzzylite 6 Takagi-Sugeno and Tsukamoto examples (FLL, then FCL) vs their .fld", &rows);
     let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
     assert!(failed.is_empty(), "beyond tolerance: {failed:?}");

@@ -36,6 +36,12 @@ impl Checker<'_> {
             K::Name(n) if n == "e" => MathExpr::Const(std::f64::consts::E),
             K::Name(n) if n == "x" && ctx == ExprCtx::Function => MathExpr::Leaf(Leaf::X),
             K::Name(n) => match ctx {
+                // An output's function term may read inputs and sensors (first-order
+                // Takagi-Sugeno; `weighted_average` only, checked with the hierarchy).
+                ExprCtx::Function if self.output_terms => {
+                    let ident = ast::Ident { name: n.clone(), span: e.span };
+                    MathExpr::Leaf(Leaf::Var(self.state_var(&ident, None)?.0))
+                }
                 ExprCtx::Sensor => {
                     let ident = ast::Ident { name: n.clone(), span: e.span };
                     MathExpr::Leaf(Leaf::Var(self.state_var(&ident, sensor)?.0))
@@ -47,7 +53,7 @@ impl Checker<'_> {
                         e.span,
                         "unknown name",
                     )
-                    .with_help("a function term reads only `x`, numbers, `pi` and `e`");
+                    .with_help("a function term reads only `x`, numbers, `pi` and `e` (an output's own function terms may also read inputs)");
                     self.diags.push(d);
                     return None;
                 }

@@ -211,6 +211,40 @@ impl Checker<'_> {
         });
     }
 
+    /// The Takagi-Sugeno functions of output `var` read inputs only (sensors are not computed
+    /// for them); reported once per term.
+    fn functions_read_inputs(&mut self, var: VarId) -> bool {
+        let mut ok = true;
+        let terms = self.model.var(var).terms.clone();
+        for t in terms.iter().filter(|t| t.shape.is_takagi_sugeno()) {
+            let Shape::Function { expr } = &t.shape else { continue };
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            for l in leaves {
+                let Leaf::Var(v) = l else { continue };
+                let read = self.model.var(VarId(v));
+                if !matches!(read.kind, VarKind::Input) && !self.reported_functions.contains(&t.span) {
+                    self.reported_functions.push(t.span);
+                    let d = Diagnostic::error(
+                        CheckCode::BadParameter,
+                        format!(
+                            "the Takagi-Sugeno term `{}` reads `{}`, which is not an input",
+                            t.name, read.name
+                        ),
+                        t.span,
+                        "reads a sensor",
+                    )
+                    .with_help(
+                        "an output's function terms read inputs (sensors are computed for conditions only)",
+                    );
+                    self.diags.push(d);
+                    ok = false;
+                }
+            }
+        }
+        ok
+    }
+
     /// Every summed output — a motor output (eq. 3.21) or a DOA (eq. 3.24) — has one defuzzifier
     /// and resolution per hierarchy; the parents of a child share a DOA variable.
     pub(super) fn shared_outputs_agree(
@@ -270,13 +304,13 @@ impl Checker<'_> {
                     s.defuzzifier.unwrap_or(Defuzzifier::CenterOfSums),
                     s.resolution.unwrap_or(DEFAULT_RESOLUTION),
                 );
-                let constant =
-                    self.model.var(var).terms.iter().find(|t| matches!(t.shape, Shape::Constant { .. }));
+                ok &= self.functions_read_inputs(var);
+                let constant = self.model.var(var).terms.iter().find(|t| t.shape.is_takagi_sugeno());
                 if let (Some(t), false) = (constant, d == Defuzzifier::WeightedAverage) {
                     let d = Diagnostic::error(
                         CheckCode::ConflictingOutput,
                         format!(
-                            "`{}` has the constant (Takagi-Sugeno) term `{}` but is defuzzified by {} in `{}`",
+                            "`{}` has the Takagi-Sugeno term `{}` but is defuzzified by {} in `{}`",
                             self.model.var(var).name,
                             t.name,
                             d.keyword(),
@@ -285,8 +319,8 @@ impl Checker<'_> {
                         rs.span,
                         "this ruleset",
                     )
-                    .with_label(t.span, "a constant term")
-                    .with_help("constant terms are values, not membership functions: set `defuzzifier = weighted_average;`");
+                    .with_label(t.span, "a Takagi-Sugeno term")
+                    .with_help("constant terms and functions of inputs are values, not membership functions: set `defuzzifier = weighted_average;`");
                     self.diags.push(d);
                     ok = false;
                 }

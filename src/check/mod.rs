@@ -133,6 +133,10 @@ struct Checker<'d> {
     behavior_ok: Vec<bool>,
     /// Sensors reading `priority(B)`: (sensor, behavior).
     priority_reads: Vec<(VarId, BehaviorId)>,
+    /// Checking an output's own terms: a `function` may read state (a Takagi-Sugeno term).
+    output_terms: bool,
+    /// Takagi-Sugeno terms already reported for reading a sensor.
+    reported_functions: Vec<Span>,
 }
 
 impl<'d> Checker<'d> {
@@ -147,6 +151,8 @@ impl<'d> Checker<'d> {
             has_priority: Vec::new(),
             behavior_ok: Vec::new(),
             priority_reads: Vec::new(),
+            output_terms: false,
+            reported_functions: Vec::new(),
         }
     }
 

@@ -47,6 +47,9 @@ fn functions(model: &Model, diags: &mut Diagnostics) {
     for v in &model.variables {
         for t in &v.terms {
             let Shape::Function { expr } = &t.shape else { continue };
+            if t.shape.is_takagi_sugeno() {
+                continue; // a value of the state, not a membership of `x`
+            }
             if let Some(x) = probe_points(v.min, v.max).find(|&x| !raw_function(expr, x).is_finite()) {
                 let y = raw_function(expr, x);
                 diags.push(

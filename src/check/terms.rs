@@ -185,7 +185,12 @@ impl Checker<'_> {
 
     pub(super) fn variable_terms(&mut self, id: VarId, source: &ast::TermSource) {
         let resolved = match source {
-            ast::TermSource::Inline(body) => self.terms_body(body),
+            ast::TermSource::Inline(body) => {
+                self.output_terms = matches!(self.model.var(id).kind, VarKind::Output);
+                let list = self.terms_body(body);
+                self.output_terms = false;
+                list
+            }
             ast::TermSource::Ref(name) => match self.term_set_names.get(&name.name) {
                 Some((i, _)) => self.term_sets[*i].clone(),
                 None => {

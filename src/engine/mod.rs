@@ -778,8 +778,16 @@ impl Engine {
             for a in &self.active {
                 let t = &self.plan.terms[a.term as usize];
                 // A constant (Takagi-Sugeno) term's value; any other term's sampled centroid.
-                let centroid = match t.shape {
-                    crate::membership::Shape::Constant { value } => value,
+                let centroid = match &t.shape {
+                    crate::membership::Shape::Constant { value } => *value,
+                    crate::membership::Shape::Function { expr } if t.shape.is_takagi_sugeno() => {
+                        let values = &self.values;
+                        expr.eval(&|l| match l {
+                            crate::math::Leaf::Var(v) => values[v as usize],
+                            crate::math::Leaf::X => a.degree,
+                            crate::math::Leaf::Priority(_) => f64::NAN,
+                        })
+                    }
                     _ if t.moments.0 > 0.0 => t.moments.1 / t.moments.0,
                     _ => 0.0,
                 };

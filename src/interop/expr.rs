@@ -337,6 +337,7 @@ fn call(name: &str, mut args: Vec<MathExpr>) -> Result<MathExpr, String> {
 }
 
 /// A formula as fuzzylite and `.fzb` both read it (fully parenthesised binary operations).
+#[cfg(test)]
 pub(super) fn to_text(e: &MathExpr) -> String {
     to_text_reading(e, &[])
 }

@@ -24,7 +24,9 @@ use crate::source::{SourceMap, Span};
 
 /// fzb's name of a shape and its arguments, or why fzb's checker would refuse it (the rules of
 /// `membership::SHAPES`).
-fn shape(s: &Shape) -> Result<String, String> {
+/// `names`: the engine's variables, inputs first (what Takagi-Sugeno terms read; `.fzb` lets an
+/// output's function read inputs only).
+fn shape(s: &Shape, names: &[String], inputs: usize) -> Result<String, String> {
     let args = |v: &[f64]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
     match s {
         Shape::Points { points } => {
@@ -41,13 +43,28 @@ fn shape(s: &Shape) -> Result<String, String> {
         Shape::Function { expr } => {
             let mut leaves = Vec::new();
             expr.leaves(&mut leaves);
-            if leaves.iter().any(|l| *l != crate::math::Leaf::X) {
-                return Err("a function of the engine's variables (Takagi-Sugeno) has no .fzb form".into());
+            if leaves.iter().any(|l| matches!(l, crate::math::Leaf::Var(v) if *v as usize >= inputs)) {
+                return Err("a function reading outputs has no .fzb form (it reads inputs only)".into());
             }
-            Ok(format!("function({})", expr::to_text(expr)))
+            Ok(format!("function({})", expr::to_text_reading(expr, names)))
         }
         Shape::Constant { value } => Ok(format!("constant({})", num(*value))),
-        Shape::Linear { .. } => Err("a `Linear` term has no .fzb form (only `constant` terms do)".into()),
+        // `Σ c_i · input_i (+ k)`, as a function of the inputs.
+        Shape::Linear { coefficients } => {
+            let mut parts: Vec<String> = coefficients
+                .iter()
+                .zip(names)
+                .take(inputs)
+                .map(|(c, n)| format!("{} * {n}", paren(*c)))
+                .collect();
+            if coefficients.len() > inputs {
+                parts.push(paren(coefficients[coefficients.len() - 1]));
+            }
+            if parts.is_empty() {
+                parts.push("0".into());
+            }
+            Ok(format!("function({})", parts.join(" + ")))
+        }
         numeric => {
             let (kind, p) = numeric.numeric().ok_or("not a numeric shape")?;
             kind.check(&p).map_err(|e| format!("`{}` is invalid ({})", kind.name, e.message))?;
@@ -62,6 +79,11 @@ pub(super) fn weighted_system(kind: Weighted) -> &'static str {
         Weighted::TakagiSugeno => "Takagi-Sugeno",
         Weighted::Tsukamoto => "Tsukamoto",
     }
+}
+
+/// A number as an operand (negative ones in parentheses).
+fn paren(x: f64) -> String {
+    if x < 0.0 { format!("({})", num(x)) } else { num(x) }
 }
 
 fn tnorm_kw(t: TNorm) -> &'static str {
@@ -226,9 +248,10 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
     let _ = writeln!(w, "// so the outputs are those of the source engine (docs/interop.md).\n");
     let mut taken: Vec<String> =
         e.inputs.iter().map(|v| v.name.clone()).chain(e.outputs.iter().map(|o| o.var.name.clone())).collect();
+    let names = super::fll::write::variable_names(e);
     let terms = |w: &mut String, d: &mut Vec<Diagnostic>, v: &Variable| {
         for t in &v.terms {
-            match shape(&t.shape) {
+            match shape(&t.shape, &names, e.inputs.len()) {
                 Ok(call) => {
                     let height =
                         if t.height == 1.0 { String::new() } else { format!(" height {}", num(t.height)) };
@@ -254,6 +277,9 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
         }
     };
     for v in &e.inputs {
+        if v.terms.is_empty() {
+            err(&mut diags, v.span, format!("input `{}` has no terms, which a .fzb variable needs", v.name));
+        }
         let _ = writeln!(w, "input {} in [{}, {}] {{", v.name, num(v.min), num(v.max));
         terms(w, &mut diags, v);
         let _ = writeln!(w, "}}\n");
@@ -280,12 +306,24 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: COGS (center of gravity of singletons) has no .fzb defuzzifier", o.var.name),
             );
         }
-        // Zero-order Takagi-Sugeno (constant terms, weighted average) is .fzb's `weighted_average`
-        // over `constant` terms; the terms say what else cannot be written.
-        let zero_order = d.kind == FlatDefuzzifier::WeightedAverage(Weighted::TakagiSugeno)
+        // A Takagi-Sugeno weighted average is .fzb's `weighted_average` over `constant` terms and
+        // functions of the inputs; the terms say what else cannot be written.
+        let takagi_sugeno = d.kind == FlatDefuzzifier::WeightedAverage(Weighted::TakagiSugeno)
             && o.var.terms.iter().all(|t| {
                 matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. })
             });
+        if takagi_sugeno && !o.var.lock_range {
+            warn(
+                &mut diags,
+                o.var.span,
+                format!(
+                    "`{}`: fzb clamps outputs into [{}, {}]; the source's Takagi-Sugeno values may leave that range",
+                    o.var.name,
+                    num(o.var.min),
+                    num(o.var.max)
+                ),
+            );
+        }
         if o.var.min == o.var.max {
             err(
                 &mut diags,
@@ -293,7 +331,7 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: .fzb universes are intervals, not the point {}", o.var.name, num(o.var.min)),
             );
         }
-        if let (Some(kind), false) = (d.kind.weighted(), zero_order) {
+        if let (Some(kind), false) = (d.kind.weighted(), takagi_sugeno) {
             err(
                 &mut diags,
                 o.var.span,

@@ -78,8 +78,8 @@ fn gaps(ctx: &mut Ctx<'_>, part: &Partition, what: &str, span: Span) {
 
 fn never_full(ctx: &mut Ctx<'_>, part: &Partition, terms: &[Term], what: &str) {
     for (t, term) in terms.iter().enumerate() {
-        // A constant (Takagi-Sugeno) term is a value, not a membership function.
-        if matches!(term.shape, crate::membership::Shape::Constant { .. }) {
+        // A Takagi-Sugeno term is a value, not a membership function.
+        if term.shape.is_takagi_sugeno() {
             continue;
         }
         let (peak, at, _) = part.max(t, term.height);

@@ -26,6 +26,9 @@ pub(super) fn run(ctx: &mut Ctx<'_>) {
 fn terms(ctx: &mut Ctx<'_>, terms: &[Term], what: &str, (min, max): (f64, f64)) {
     for t in terms {
         let Shape::Function { expr } = &t.shape else { continue };
+        if t.shape.is_takagi_sugeno() {
+            continue; // a value of the state (Takagi-Sugeno), not a membership of `x`
+        }
         let Some(why) = partial_in_x(expr) else { continue };
         let d = ctx.report(
             LintId::FunctionMayBeNan,

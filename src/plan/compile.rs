@@ -288,6 +288,20 @@ impl<'m> Compiler<'m> {
                 }
             }
         }
+        // An output's Takagi-Sugeno functions read inputs.
+        let outputs: Vec<VarId> = vars.clone();
+        for v in outputs {
+            for t in &self.model.var(v).terms {
+                if let (Shape::Function { expr }, true) = (&t.shape, t.shape.is_takagi_sugeno()) {
+                    let mut leaves = Vec::new();
+                    expr.leaves(&mut leaves);
+                    vars.extend(leaves.into_iter().filter_map(|l| match l {
+                        Leaf::Var(x) => Some(VarId(x)),
+                        _ => None,
+                    }));
+                }
+            }
+        }
         // Sensors read what they read.
         let mut i = 0;
         while i < vars.len() {
@@ -515,7 +529,14 @@ impl<'m> Compiler<'m> {
         v.output = spec.clone();
         for t in &mv.terms {
             let grid = spec.as_ref().map(|s| s.grid);
-            let term = Term::new(t.name.clone(), id, t.shape.clone(), t.height, (mv.min, mv.max), grid, true);
+            // A Takagi-Sugeno function reads plan variables, renumbered as the plan's.
+            let shape = match &t.shape {
+                Shape::Function { expr } if t.shape.is_takagi_sugeno() => {
+                    Shape::Function { expr: self.remap(expr) }
+                }
+                other => other.clone(),
+            };
+            let term = Term::new(t.name.clone(), id, shape, t.height, (mv.min, mv.max), grid, true);
             self.plan.terms.push(term);
         }
     }

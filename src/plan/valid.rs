@@ -121,9 +121,10 @@ pub(super) fn numbers(plan: &Plan) -> Result<(), String> {
         let shape_fits = match &plan.flat {
             // Constant terms value `weighted_average` outputs (`linear` is flat plans' only).
             None => match &t.shape {
-                Shape::Constant { value } => {
+                Shape::Constant { .. } | Shape::Function { .. } if t.shape.is_takagi_sugeno() => {
                     let spec = plan.variables[t.var as usize].output.as_ref();
-                    value.is_finite() && spec.is_some_and(|o| o.defuzzifier == Defuzzifier::WeightedAverage)
+                    let weighted = spec.is_some_and(|o| o.defuzzifier == Defuzzifier::WeightedAverage);
+                    weighted && hierarchy_sugeno_term(plan, &t.shape)
                 }
                 shape => shape_ok(shape) && fzb_rules_hold(shape) && !sugeno_only(shape),
             },
@@ -181,6 +182,23 @@ fn reads_only_x(shape: &Shape) -> bool {
             leaves.iter().all(|l| *l == Leaf::X)
         }
         _ => true,
+    }
+}
+
+/// A Takagi-Sugeno term of a hierarchy plan: a finite constant, or a function of `x` and inputs.
+fn hierarchy_sugeno_term(plan: &Plan, shape: &Shape) -> bool {
+    match shape {
+        Shape::Constant { value } => value.is_finite(),
+        Shape::Function { expr } => {
+            let mut leaves = Vec::new();
+            expr.leaves(&mut leaves);
+            leaves.iter().all(|l| match l {
+                Leaf::X => true,
+                Leaf::Var(v) => plan.inputs.contains(v),
+                Leaf::Priority(_) => false,
+            })
+        }
+        _ => false,
     }
 }
 
