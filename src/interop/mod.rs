@@ -73,8 +73,8 @@ pub struct ImportOptions {
     /// Whose definitions to follow where fuzzylite versions differ (`Compat::Fuzzylite6`
     /// reproduces the C++ fuzzylite 6 `.fld` files).
     pub compat: Compat,
-    /// Leave Takagi-Sugeno outputs out (with a warning each) instead of failing, so the
-    /// Mamdani part of a hybrid engine can run.
+    /// Leave Takagi-Sugeno and Tsukamoto outputs out (with a warning each), so the Mamdani part
+    /// of a hybrid engine runs alone (they are read and run otherwise).
     pub skip_takagi_sugeno: bool,
 }
 
