@@ -423,9 +423,19 @@ fn baselines(spec: &Spec, seed: u64) -> Result<Vec<report::Baseline>, String> {
                 }
             }
         }
+        // Where the spec's conditions use several files or tasks, say which one a row is of.
+        let several_files = groups.iter().any(|g| g.0 != file || g.1 != hierarchy);
+        let several_tasks = groups.iter().any(|g| g.2 != task_name);
+        let of_file = std::path::Path::new(file).file_name().map_or(file.into(), |f| f.to_string_lossy());
+        let what = match (several_files, several_tasks, hierarchy) {
+            (true, true, _) => format!(", {of_file} on {task_name}"),
+            (true, false, Some(h)) => format!(", {of_file} ({h})"),
+            (true, false, None) => format!(", {of_file}"),
+            (false, true, _) => format!(", {task_name}"),
+            (false, false, _) => String::new(),
+        };
         for (name, means) in by_name {
-            let name = if groups.len() > 1 { format!("{name}, {task_name}") } else { name };
-            out.push(report::Baseline { name, test: fzb::stats::mean_sd(&means) });
+            out.push(report::Baseline { name: format!("{name}{what}"), test: fzb::stats::mean_sd(&means) });
         }
     }
     Ok(out)
