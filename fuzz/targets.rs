@@ -166,7 +166,7 @@ pub fn env_simulate(data: &[u8]) {
         let mut world = fzb::sim::world::World::new(task, &env);
         let mut sensors = [0.0; 18];
         for step in 0..4usize {
-            let commands: Vec<[f64; 3]> = (0..world.agents.len())
+            let commands: Vec<[f64; 3]> = (0..world.agents().len())
                 .map(|i| {
                     world.sense(i, &mut sensors);
                     assert!(sensors.iter().all(|s| s.is_finite()), "sensors of agent {i} are finite");

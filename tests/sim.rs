@@ -285,7 +285,7 @@ fn team_environments_have_the_seeds_section_6_1_changes_and_format_1_is_refused(
     for _ in 0..100 {
         world.step(&vec![[0.0, 0.0, -1.0]; env.agents.len()]);
     }
-    assert!(world.agents.iter().all(|a| (a.speed - constants::MIN_AGENT_SPEED).abs() < 1e-12));
+    assert!(world.agents().iter().all(|a| (a.speed - constants::MIN_AGENT_SPEED).abs() < 1e-12));
     // Single-agent tasks keep a full stop; their moving obstacles are calibration v2's.
     let ca_gs = sim::generate(&Task::parse("ca-gs-2d").unwrap(), constants::DEFAULT_SEED, 3);
     assert_eq!(ca_gs.min_speed, 0.0);

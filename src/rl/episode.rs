@@ -243,9 +243,9 @@ fn split(problem: &Problem, world: &World, r: f64, end: Option<Outcome>, out: &m
         Some(Outcome::Goal) => take(gs.or(Some(0)), r, out),
         _ => {
             if let (Some(g), true) = (world.goal, world.task.parts().gs) {
-                let n = world.agents.len() as f64;
+                let n = world.agents().len() as f64;
                 let pen: f64 = world
-                    .agents
+                    .agents()
                     .iter()
                     .map(|a| {
                         constants::GOAL_DISTANCE_PENALTY

@@ -91,17 +91,20 @@ impl Net {
         y
     }
 
-    /// ∂Q/∂w at `x` into `grad` (length [`Net::len_for`]); returns Q(x).
-    pub fn gradient(&self, x: &[f64], act: &mut [f64], grad: &mut [f64]) -> f64 {
-        let y = self.forward(x, act);
+    /// ∂Q/∂w at `x` into `grad` (length [`Net::len_for`]); returns Q(x). `active` are the
+    /// non-zero inputs, in increasing order, as for [`Net::forward_sparse`]: only the entries
+    /// of their weights, the biases and the output layer are written, the others (whose
+    /// gradient is 0) are left as they are.
+    pub fn gradient(&self, x: &[f64], active: &[usize], act: &mut [f64], grad: &mut [f64]) -> f64 {
+        let y = self.forward_sparse(x, active, act);
         let (n, h) = (self.inputs, self.hidden);
         let out = &self.weights[h * (n + 1)..];
         for j in 0..h {
             let a = act[j];
             let d = out[j] * a * (1.0 - a); // ∂Q/∂(net input of hidden unit j)
             let row = &mut grad[j * (n + 1)..(j + 1) * (n + 1)];
-            for (g, xi) in row[..n].iter_mut().zip(x) {
-                *g = d * xi;
+            for &i in active {
+                row[i] = d * x[i];
             }
             row[n] = d;
         }
@@ -128,7 +131,7 @@ mod tests {
         let x = [1.0, 0.0, 0.5];
         let mut act = vec![0.0; net.hidden];
         let mut grad = vec![0.0; net.weights.len()];
-        net.gradient(&x, &mut act, &mut grad);
+        net.gradient(&x, &[0, 2], &mut act, &mut grad);
         for (k, g) in grad.iter().enumerate() {
             let (mut a, mut b) = (net.clone(), net.clone());
             a.weights[k] += 1e-6;

@@ -108,6 +108,10 @@ pub struct Traces {
     pub live: Vec<bool>,
     /// `(action, Q(s, a))` of the marked pair, if any.
     pub marked: Option<(usize, f64)>,
+    /// Per network, per first-layer column (input `i`, or `inputs` for the biases): some trace
+    /// in the column may be non-zero. A column that is `false` holds only zeros (docs/rl.md,
+    /// "Speed": with one-hot states the traces live in the few columns of recent states).
+    cols: Vec<Vec<bool>>,
 }
 
 /// Scratch buffers, so that a step allocates nothing, and a cache of Q-values: the one-hot
@@ -125,6 +129,29 @@ pub struct Scratch {
     fresh: Vec<bool>,
     /// Q of every action in the last [`Learner::q_values`] call.
     pub q: Vec<f64>,
+    /// Per network, per first-layer column: some momentum term in the column may be non-zero
+    /// (as [`Traces`]' columns; exact when the scratch is made, kept so by [`Learner::learn`]).
+    vcols: Vec<Vec<bool>>,
+    /// The columns [`Learner::learn`] visits in one network.
+    visit: Vec<usize>,
+}
+
+impl Scratch {
+    /// Makes `x` the current input (and its non-zero entries the active ones).
+    fn set_input(&mut self, x: &[f64]) {
+        if self.x != x {
+            self.x.clear();
+            self.x.extend_from_slice(x);
+            self.active.clear();
+            self.active.extend(x.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i));
+            self.fresh.fill(false);
+        }
+    }
+}
+
+/// Whether some entry of first-layer column `c` of a network with `n` inputs is non-zero.
+fn column_nonzero(values: &[f64], n: usize, h: usize, c: usize) -> bool {
+    (0..h).any(|j| values[j * (n + 1) + c] != 0.0)
 }
 
 impl Learner {
@@ -182,6 +209,7 @@ impl Learner {
             e: self.nets.iter().map(|n| vec![0.0; n.weights.len()]).collect(),
             live: vec![false; self.nets.len()],
             marked: None,
+            cols: self.nets.iter().map(|n| vec![false; n.inputs + 1]).collect(),
         }
     }
 
@@ -195,18 +223,21 @@ impl Learner {
             active: Vec::new(),
             fresh: vec![false; a],
             q: vec![0.0; a],
+            vcols: self
+                .nets
+                .iter()
+                .zip(&self.velocity)
+                .map(|(net, v)| {
+                    (0..=net.inputs).map(|c| column_nonzero(v, net.inputs, net.hidden, c)).collect()
+                })
+                .collect(),
+            visit: Vec::new(),
         }
     }
 
     /// Q(x, a) for every action, into `scratch.q`.
     pub fn q_values(&self, x: &[f64], scratch: &mut Scratch) {
-        if scratch.x != x {
-            scratch.x.clear();
-            scratch.x.extend_from_slice(x);
-            scratch.active.clear();
-            scratch.active.extend(x.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, _)| i));
-            scratch.fresh.fill(false);
-        }
+        scratch.set_input(x);
         for ((q, net), fresh) in scratch.q.iter_mut().zip(&self.nets).zip(&mut scratch.fresh) {
             if !*fresh {
                 *q = net.forward_sparse(x, &scratch.active, &mut scratch.act);
@@ -246,19 +277,46 @@ impl Learner {
         if self.moving.len() != self.nets.len() {
             self.moving = vec![true; self.nets.len()];
         }
+        // Only the columns whose traces or momentum may be non-zero move (the others would add
+        // 0 to every weight there and keep 0): the same bits as sweeping every weight. A
+        // non-finite step would turn those zeros into NaN, so it sweeps everything.
+        let every = !step.is_finite();
         let nets = self.nets.iter_mut().zip(&mut self.velocity).zip(&mut traces.e);
         for (b, ((net, vel), e)) in nets.enumerate() {
             if !traces.live[b] && !self.moving[b] {
                 continue; // every trace and momentum term is 0: the weights would not move
             }
-            let (mut live, mut moving) = (false, false);
-            for ((w, v), ei) in net.weights.iter_mut().zip(vel.iter_mut()).zip(e.iter_mut()) {
-                let dw = step * *ei + mu * *v;
+            let (n, h) = (net.inputs, net.hidden);
+            let (tcols, vcols) = (&mut traces.cols[b], &mut scratch.vcols[b]);
+            scratch.visit.clear();
+            scratch.visit.extend((0..=n).filter(|&c| every || tcols[c] || vcols[c]));
+            let update = |w: &mut f64, v: &mut f64, e: &mut f64| {
+                let dw = step * *e + mu * *v;
                 *w += dw;
                 *v = if dw.abs() < VELOCITY_CUTOFF { 0.0 } else { dw };
-                *ei = if (*ei * decay).abs() < TRACE_CUTOFF { 0.0 } else { *ei * decay };
-                live |= *ei != 0.0;
-                moving |= *v != 0.0;
+                *e = if (*e * decay).abs() < TRACE_CUTOFF { 0.0 } else { *e * decay };
+            };
+            let k = n + 1;
+            let rows = net.weights[..h * k]
+                .chunks_exact_mut(k)
+                .zip(vel.chunks_exact_mut(k))
+                .zip(e.chunks_exact_mut(k));
+            for ((wr, vr), er) in rows {
+                for &c in &scratch.visit {
+                    update(&mut wr[c], &mut vr[c], &mut er[c]);
+                }
+            }
+            let (mut live, mut moving) = (false, false);
+            for &c in &scratch.visit {
+                // Usually decided by the first row: a live column's traces are rarely 0.
+                (tcols[c], vcols[c]) = (column_nonzero(e, n, h, c), column_nonzero(vel, n, h, c));
+                (live, moving) = (live || tcols[c], moving || vcols[c]);
+            }
+            let out = h * k..Net::len_for(n, h);
+            for ((w, v), e) in net.weights[out.clone()].iter_mut().zip(&mut vel[out.clone()]).zip(&mut e[out])
+            {
+                update(w, v, e);
+                (live, moving) = (live || *e != 0.0, moving || *v != 0.0);
             }
             traces.live[b] = live;
             self.moving[b] = moving;
@@ -271,24 +329,35 @@ impl Learner {
 
     /// Marks `(x, a)` in `traces` by the trace rule; remembers Q(x, a) for the next TD error.
     pub fn mark(&self, traces: &mut Traces, x: &[f64], a: usize, scratch: &mut Scratch) {
+        scratch.set_input(x);
         let net = &self.nets[a];
-        let q = net.gradient(x, &mut scratch.act, &mut scratch.grad);
+        let q = net.gradient(x, &scratch.active, &mut scratch.act, &mut scratch.grad);
         let mode = self.params.traces;
+        let (n, h) = (net.inputs, net.hidden);
+        // The gradient is 0 outside the active columns, the biases and the output layer, and a 0
+        // leaves a trace as it is under both rules: only those entries change.
+        let active = &scratch.active;
         for (b, e) in traces.e.iter_mut().enumerate() {
             if b == a {
-                match mode {
-                    TraceMode::Accumulating => {
-                        for (ei, g) in e.iter_mut().zip(&scratch.grad) {
-                            *ei += g;
-                        }
-                    }
+                let grad = &scratch.grad;
+                let mut set = |k: usize| match mode {
+                    TraceMode::Accumulating => e[k] += grad[k],
                     TraceMode::Replacing | TraceMode::ReplacingReset => {
-                        for (ei, g) in e.iter_mut().zip(&scratch.grad) {
-                            if g.abs() >= ei.abs() {
-                                *ei = *g;
-                            }
+                        if grad[k].abs() >= e[k].abs() {
+                            e[k] = grad[k];
                         }
                     }
+                };
+                for j in 0..h {
+                    for &i in active.iter().chain(&[n]) {
+                        set(j * (n + 1) + i);
+                    }
+                }
+                for k in h * (n + 1)..Net::len_for(n, h) {
+                    set(k);
+                }
+                for &i in active.iter().chain(&[n]) {
+                    traces.cols[b][i] = true;
                 }
                 traces.live[b] = true;
             } else if traces.live[b] {
@@ -296,16 +365,16 @@ impl Learner {
                     TraceMode::Accumulating => {}
                     TraceMode::Replacing => {
                         let other = &self.nets[b];
-                        for (i, xi) in x.iter().enumerate() {
-                            if *xi != 0.0 {
-                                for j in 0..other.hidden {
-                                    e[other.input_weight(j, i)] = 0.0;
-                                }
+                        for &i in active {
+                            for j in 0..other.hidden {
+                                e[other.input_weight(j, i)] = 0.0;
                             }
+                            traces.cols[b][i] = false;
                         }
                     }
                     TraceMode::ReplacingReset => {
                         e.fill(0.0);
+                        traces.cols[b].fill(false);
                         traces.live[b] = false;
                     }
                 }
@@ -381,7 +450,7 @@ mod tests {
         }
         let mut g = vec![0.0; l.nets[0].weights.len()];
         let mut act = vec![0.0; l.nets[0].hidden];
-        l.nets[0].gradient(&[1.0, 0.0], &mut act, &mut g);
+        l.nets[0].gradient(&[1.0, 0.0], &[0], &mut act, &mut g);
         for (e, g) in tr.e[0].iter().zip(&g) {
             assert!((e - g).abs() < 1e-15, "{e} vs {g}");
         }
@@ -390,6 +459,91 @@ mod tests {
         let n = &l.nets[0];
         for j in 0..n.hidden {
             assert_eq!(tr.e[0][n.input_weight(j, 0)], 0.0);
+        }
+    }
+
+    /// The dense rule of the module doc, every weight every time (the reference the sparse
+    /// `learn` and `mark` must equal bit for bit).
+    fn dense_step(
+        l: &mut Learner,
+        e: &mut [Vec<f64>],
+        marked: &mut Option<(usize, f64)>,
+        r: f64,
+        next: Option<f64>,
+    ) {
+        let Some((_, q_sa)) = marked.take() else { return };
+        let p = l.params.clone();
+        let delta = r + next.map_or(0.0, |q| p.gamma * q) - q_sa;
+        for ((net, vel), e) in l.nets.iter_mut().zip(&mut l.velocity).zip(e.iter_mut()) {
+            for ((w, v), ei) in net.weights.iter_mut().zip(vel.iter_mut()).zip(e.iter_mut()) {
+                let dw = p.alpha * delta * *ei + p.momentum * *v;
+                *w += dw;
+                *v = if dw.abs() < VELOCITY_CUTOFF { 0.0 } else { dw };
+                *ei = if (*ei * p.gamma * p.lambda).abs() < TRACE_CUTOFF {
+                    0.0
+                } else {
+                    *ei * p.gamma * p.lambda
+                };
+            }
+        }
+    }
+
+    fn dense_mark(l: &Learner, e: &mut [Vec<f64>], x: &[f64], a: usize) -> f64 {
+        let net = &l.nets[a];
+        let (mut act, mut g) = (vec![0.0; net.hidden], vec![0.0; net.weights.len()]);
+        let all: Vec<usize> = (0..x.len()).collect();
+        let q = net.gradient(x, &all, &mut act, &mut g);
+        for (ei, g) in e[a].iter_mut().zip(&g) {
+            if g.abs() >= ei.abs() {
+                *ei = *g;
+            }
+        }
+        for (b, eb) in e.iter_mut().enumerate().filter(|(b, _)| *b != a) {
+            for (i, _) in x.iter().enumerate().filter(|(_, xi)| **xi != 0.0) {
+                for j in 0..l.nets[b].hidden {
+                    eb[l.nets[b].input_weight(j, i)] = 0.0;
+                }
+            }
+        }
+        q
+    }
+
+    /// Sparse `learn`/`mark` (only the columns with live traces or momentum) against the dense
+    /// rule: three agents sharing the networks, one-hot states of two variables, random actions
+    /// and rewards; weights and momentum agree bit for bit at every step, traces in value.
+    #[test]
+    fn sparse_updates_equal_dense_ones() {
+        let mut sparse = Learner::new(8, 3, Params::default(), 11);
+        let mut dense = sparse.clone();
+        let mut s = sparse.scratch();
+        let mut tr: Vec<Traces> = (0..3).map(|_| sparse.traces()).collect();
+        type Dense = (Vec<Vec<f64>>, Option<(usize, f64)>); // traces, marked pair
+        let mut de: Vec<Dense> = (0..3).map(|_| (sparse.traces().e, None)).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        for step in 0..600 {
+            let i = step % 3;
+            let x: Vec<f64> =
+                (0..8)
+                    .map(|k| {
+                        if k == rng.random_range(0..4) || k == 4 + rng.random_range(0..4) { 1.0 } else { 0.0 }
+                    })
+                    .collect();
+            let (a, r, next) =
+                (rng.random_range(0..3), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+            sparse.learn(&mut tr[i], r, Some(next), &mut s);
+            sparse.mark(&mut tr[i], &x, a, &mut s);
+            let (e, marked) = &mut de[i];
+            dense_step(&mut dense, e, marked, r, Some(next));
+            *marked = Some((a, dense_mark(&dense, e, &x, a)));
+            for b in 0..3 {
+                let bits = |v: &[f64]| v.iter().map(|w| w.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&sparse.nets[b].weights), bits(&dense.nets[b].weights), "step {step}");
+                assert_eq!(bits(&sparse.velocity[b]), bits(&dense.velocity[b]), "step {step}");
+                // Traces by value: the dense rule writes −0 where the gradient is −0; the next
+                // update turns either zero into +0 and moves no weight by it (the bits above).
+                assert_eq!(tr[i].e[b], de[i].0[b], "step {step}");
+            }
+            assert_eq!(tr[i].marked, de[i].1);
         }
     }
 

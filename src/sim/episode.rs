@@ -1,7 +1,8 @@
 //! The one episode loop. Each step every agent senses and an [`Actor`] chooses its motor
 //! commands, then the world moves; a [`Step`] hook sees every decision and every step's reward.
 //! Scoring uses [`NoStep`] (it does nothing); RL's hook hands rewards to its learners and stops
-//! an episode when the update budget runs out. A [`Controller`] is the actor of a plain plan.
+//! an episode when the update budget runs out. A [`Controller`] is the actor of a plain plan: it
+//! decides for the whole team at once with [`Engine::eval_batch`]. Nothing is allocated per step.
 
 use std::ops::ControlFlow;
 
@@ -13,14 +14,44 @@ use super::world::{Outcome, World};
 use crate::engine::Engine;
 use crate::plan::Plan;
 
+/// What [`Actor::act_all`] calls after each agent's decision.
+pub type Decided<'a> = dyn FnMut(usize) -> ControlFlow<()> + 'a;
+
 /// Chooses one agent's motor commands (yaw, pitch, speed) from its sensor readings.
 pub trait Actor {
     fn act(&mut self, agent: usize, sensors: &Sensors) -> Result<[f64; 3], String>;
+
+    /// Every agent's commands (`commands[i]` from `sensors[i]`), in agent order; `decided(i)`
+    /// runs after agent `i` decided, and `Break` stops before the next agent. The default asks
+    /// [`Actor::act`] agent by agent.
+    fn act_all(
+        &mut self,
+        sensors: &[Sensors],
+        commands: &mut [[f64; 3]],
+        decided: &mut Decided<'_>,
+    ) -> Result<ControlFlow<()>, String> {
+        for (i, (s, c)) in sensors.iter().zip(commands.iter_mut()).enumerate() {
+            *c = self.act(i, s)?;
+            if decided(i).is_break() {
+                return Ok(ControlFlow::Break(()));
+            }
+        }
+        Ok(ControlFlow::Continue(()))
+    }
 }
 
 impl<A: Actor + ?Sized> Actor for Box<A> {
     fn act(&mut self, agent: usize, sensors: &Sensors) -> Result<[f64; 3], String> {
         self.as_mut().act(agent, sensors)
+    }
+
+    fn act_all(
+        &mut self,
+        sensors: &[Sensors],
+        commands: &mut [[f64; 3]],
+        decided: &mut Decided<'_>,
+    ) -> Result<ControlFlow<()>, String> {
+        self.as_mut().act_all(sensors, commands, decided)
     }
 }
 
@@ -45,21 +76,23 @@ pub struct Controller {
     engine: Engine,
     wiring: Wiring,
     buffer: Vec<f64>,
+    /// A team's plan inputs and outputs, row by row, for [`Engine::eval_batch`].
+    rows: Vec<f64>,
+    outs: Vec<f64>,
 }
 
 impl Controller {
     /// Fails when the hierarchy reads an input no simulator sensor provides.
     pub fn new(plan: Plan) -> Result<Controller, String> {
-        let wiring = Wiring::new(&plan)?;
-        let buffer = vec![0.0; wiring.inputs()];
-        Ok(Controller { engine: Engine::new(plan.validated()?), wiring, buffer })
+        Wiring::new(&plan)?; // before validation: its message comes first
+        Controller::with_engine(Engine::new(plan.validated()?))
     }
 
     /// A controller running an engine already set up (e.g. with an attached policy).
     pub fn with_engine(engine: Engine) -> Result<Controller, String> {
         let wiring = Wiring::new(engine.plan())?;
         let buffer = vec![0.0; wiring.inputs()];
-        Ok(Controller { engine, wiring, buffer })
+        Ok(Controller { engine, wiring, buffer, rows: Vec::new(), outs: Vec::new() })
     }
 
     pub fn engine(&mut self) -> &mut Engine {
@@ -77,6 +110,31 @@ impl Controller {
 impl Actor for Controller {
     fn act(&mut self, _agent: usize, sensors: &Sensors) -> Result<[f64; 3], String> {
         Controller::act(self, sensors)
+    }
+
+    /// The team in one [`Engine::eval_batch`] (rows in agent order through the one engine, as
+    /// agent-by-agent [`Controller::act`] would), then the `decided` calls.
+    fn act_all(
+        &mut self,
+        sensors: &[Sensors],
+        commands: &mut [[f64; 3]],
+        decided: &mut Decided<'_>,
+    ) -> Result<ControlFlow<()>, String> {
+        let (width, outs) = (self.wiring.inputs(), self.engine.plan().outputs.len());
+        let n = sensors.len().min(commands.len());
+        self.rows.resize(n * width, 0.0);
+        self.outs.resize(n * outs, 0.0);
+        for (s, row) in sensors.iter().zip(self.rows.chunks_exact_mut(width.max(1))) {
+            self.wiring.load(s, row);
+        }
+        self.engine.eval_batch(&self.rows, &mut self.outs).map_err(|(_, e)| e.to_string())?;
+        for (i, c) in commands.iter_mut().take(n).enumerate() {
+            *c = self.wiring.commands(&self.outs[i * outs..(i + 1) * outs]);
+            if decided(i).is_break() {
+                return Ok(ControlFlow::Break(()));
+            }
+        }
+        Ok(ControlFlow::Continue(()))
     }
 }
 
@@ -125,9 +183,8 @@ pub fn run_episode_with(
     hook: &mut impl Step,
 ) -> Result<Episode, String> {
     let mut world = World::new(task, env);
-    let mut sensors: Sensors = [0.0; super::SENSOR_COUNT];
-    let mut commands = vec![[0.0; 3]; world.agents.len()];
-    let mut sensed = vec![sensors; world.agents.len()];
+    let mut commands = vec![[0.0; 3]; world.agents().len()];
+    let mut sensed = vec![[0.0; super::SENSOR_COUNT]; world.agents().len()];
     let mut total = 0.0;
     let mut outcome = Outcome::Timeout;
     let mut steps = 0;
@@ -136,15 +193,13 @@ pub fn run_episode_with(
     }
     let episode = |reward, steps, outcome| Episode { env: env.name.clone(), reward, steps, outcome };
     while steps < constants::MAX_STEPS {
-        for (i, c) in commands.iter_mut().enumerate() {
-            world.sense(i, &mut sensors);
-            *c = actor.act(i, &sensors).map_err(|e| format!("{}, step {steps}: {e}", env.name))?;
-            if trace.is_some() {
-                sensed[i] = sensors;
-            }
-            if hook.decided(i).is_break() {
-                return Ok(episode(total, steps, outcome));
-            }
+        // Sensing reads the world, which moves only after every agent decided.
+        world.sense_all(&mut sensed);
+        let flow = actor
+            .act_all(&sensed, &mut commands, &mut |i| hook.decided(i))
+            .map_err(|e| format!("{}, step {steps}: {e}", env.name))?;
+        if flow.is_break() {
+            return Ok(episode(total, steps, outcome));
         }
         let (r, end) = world.step(&commands);
         total += r;
@@ -169,7 +224,7 @@ fn record(
     sensed: &[Sensors],
     reward: f64,
 ) {
-    for (i, a) in world.agents.iter().enumerate() {
+    for (i, a) in world.agents().iter().enumerate() {
         trace.push(TraceRow {
             step,
             agent: i,

@@ -35,10 +35,31 @@ impl Agent {
 
     /// Egocentric (Θ, Φ) of a world vector: Θ to the right positive, Φ up positive.
     pub fn direction_of(&self, d: &V) -> (f64, f64) {
-        let f = self.forward();
+        self.frame().direction_of(d)
+    }
+
+    /// The agent's heading frame and velocity (the trigonometry of one step, done once).
+    pub fn frame(&self) -> Frame {
+        let forward = self.forward();
         let right = V::new(self.yaw.sin(), -self.yaw.cos(), 0.0);
-        let up = right.cross(&f);
-        let (x, y, z) = (d.dot(&f), d.dot(&right), d.dot(&up));
+        Frame { forward, right, up: right.cross(&forward), velocity: forward * self.speed }
+    }
+}
+
+/// An agent's heading frame (forward, right, up) and velocity: what every sensor and reward
+/// term reads of its heading, computed once per agent per step ([`Agent::frame`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub forward: V,
+    pub right: V,
+    pub up: V,
+    pub velocity: V,
+}
+
+impl Frame {
+    /// Egocentric (Θ, Φ) of a world vector: Θ to the right positive, Φ up positive.
+    pub fn direction_of(&self, d: &V) -> (f64, f64) {
+        let (x, y, z) = (d.dot(&self.forward), d.dot(&self.right), d.dot(&self.up));
         if x == 0.0 && y == 0.0 && z == 0.0 {
             return (0.0, 0.0);
         }
@@ -74,12 +95,15 @@ impl Outcome {
 
 pub struct World {
     pub task: Task,
-    pub agents: Vec<Agent>,
+    agents: Vec<Agent>,
     obstacles: Vec<Body>,
     hazards: Vec<(V, f64)>,
     pub goal: Option<V>,
     min_speed: f64,
     rng: ChaCha8Rng,
+    /// Every agent's [`Frame`]: `frames[i] == agents[i].frame()` at all times (set where the
+    /// agents move).
+    frames: Vec<Frame>,
 }
 
 fn v(p: [f64; 3]) -> V {
@@ -93,7 +117,7 @@ fn clamp01(x: f64) -> f64 {
 impl World {
     pub fn new(task: Task, env: &Environment) -> World {
         let flat = |p: [f64; 3]| if task.dim == Dim::D2 { V::new(p[0], p[1], 0.0) } else { v(p) };
-        World {
+        let mut world = World {
             task,
             agents: env
                 .agents
@@ -119,12 +143,29 @@ impl World {
             goal: env.goal.map(flat),
             min_speed: env.min_speed,
             rng: ChaCha8Rng::seed_from_u64(env.seed),
+            frames: Vec::new(),
+        };
+        world.frames = world.agents.iter().map(Agent::frame).collect();
+        world
+    }
+
+    /// The agents, in environment order.
+    pub fn agents(&self) -> &[Agent] {
+        &self.agents
+    }
+
+    /// The sensor values of every agent (`out` has one slot per agent): [`World::sense`] of
+    /// each, in order.
+    pub fn sense_all(&self, out: &mut [Sensors]) {
+        for (i, s) in out.iter_mut().enumerate().take(self.agents.len()) {
+            self.sense(i, s);
         }
     }
 
     /// The sensor values of agent `i`, in [`super::SENSORS`] order.
     pub fn sense(&self, i: usize, out: &mut Sensors) {
-        let a = &self.agents[i];
+        let (a, frames) = (&self.agents[i], &self.frames);
+        let fa = &frames[i];
         let parts = self.task.parts();
         *out = [0.0; SENSOR_COUNT];
         const CA: usize = first_sensor(PrimitiveTask::CollisionAvoidance);
@@ -136,7 +177,7 @@ impl World {
         // Time until the earliest collision on the current course, and its direction.
         (out[CA], out[CA + 1], out[CA + 2]) = (1.0, 0.0, 0.0);
         if parts.ca {
-            let va = a.velocity();
+            let va = fa.velocity;
             let mut best: Option<(f64, V)> = None;
             let mut consider = |d: V, w: V, r: f64| {
                 if d.norm() - r > SENSOR_RANGE {
@@ -149,25 +190,25 @@ impl World {
                 }
             };
             for o in &self.obstacles {
-                consider(
-                    o.position - a.position,
-                    va - o.velocity,
-                    o.radius + AGENT_RADIUS + COLLISION_MARGIN,
-                );
+                let (d, r) = (o.position - a.position, o.radius + AGENT_RADIUS + COLLISION_MARGIN);
+                if beyond(&d, r, SENSOR_RANGE) {
+                    continue; // `consider` would skip it: the same result without the square root
+                }
+                consider(d, va - o.velocity, r);
             }
             if parts.multi_agent() {
                 for (j, b) in self.agents.iter().enumerate() {
                     if j != i {
                         consider(
                             b.position - a.position,
-                            va - b.velocity(),
+                            va - frames[j].velocity,
                             2.0 * AGENT_RADIUS + COLLISION_MARGIN,
                         );
                     }
                 }
             }
             if let Some((t, d)) = best {
-                let (th, ph) = a.direction_of(&d);
+                let (th, ph) = fa.direction_of(&d);
                 (out[CA], out[CA + 1], out[CA + 2]) = (clamp01(t / COLLISION_HORIZON), th, ph);
             }
         }
@@ -176,13 +217,13 @@ impl World {
         if let (true, Some(g)) = (parts.gs, self.goal) {
             let d = g - a.position;
             let t = if a.speed > MIN_SPEED { clamp01(d.norm() / a.speed / GOAL_HORIZON) } else { 1.0 };
-            let (th, ph) = a.direction_of(&d);
+            let (th, ph) = fa.direction_of(&d);
             (out[GS], out[GS + 1], out[GS + 2]) = (t, th, ph);
         }
         if parts.ra {
             let f = self.hazard_force(a);
             let s = clamp01(f.norm() / HAZARD_FORCE_MAX);
-            let (th, ph) = if s > 0.0 { a.direction_of(&f) } else { (0.0, 0.0) };
+            let (th, ph) = if s > 0.0 { fa.direction_of(&f) } else { (0.0, 0.0) };
             (out[RA], out[RA + 1], out[RA + 2]) = (s, th, ph);
         }
         if parts.multi_agent() && self.agents.len() > 1 {
@@ -190,21 +231,22 @@ impl World {
             let n = (self.agents.len() - 1) as f64;
             // Alignment: the team's mean speed and heading relative to ours.
             let mean_speed = others().map(|b| b.speed).sum::<f64>() / n;
-            let mean_velocity: V = others().map(|b| b.velocity()).sum::<V>() / n;
+            let mean_velocity: V =
+                frames.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, f)| f.velocity).sum::<V>() / n;
             out[AL] = ((mean_speed - a.speed) / MAX_SPEED).clamp(-1.0, 1.0);
             if mean_velocity.norm() > MIN_SPEED {
-                (out[AL + 1], out[AL + 2]) = a.direction_of(&mean_velocity);
+                (out[AL + 1], out[AL + 2]) = fa.direction_of(&mean_velocity);
             }
             // Cohesion: arrival time at the team's mean position.
             let center: V = others().map(|b| b.position).sum::<V>() / n;
             let d = center - a.position;
             out[CO] = clamp01(d.norm() / a.speed.max(TEAM_ARRIVAL_SPEED) / TEAM_HORIZON);
-            (out[CO + 1], out[CO + 2]) = a.direction_of(&d);
+            (out[CO + 1], out[CO + 2]) = fa.direction_of(&d);
             // Separation: teammates closer than the safe distance push us away.
             let f = self.separation_force(i);
             out[SE] = clamp01(f.norm());
             if out[SE] > 0.0 {
-                (out[SE + 1], out[SE + 2]) = a.direction_of(&f);
+                (out[SE + 1], out[SE + 2]) = fa.direction_of(&f);
             }
         } else {
             out[CO] = 1.0;
@@ -240,7 +282,7 @@ impl World {
     /// everything one step, and returns the team's reward and whether the episode ended.
     pub fn step(&mut self, commands: &[[f64; 3]]) -> (f64, Option<Outcome>) {
         let d3 = self.task.dim == Dim::D3;
-        for (a, c) in self.agents.iter_mut().zip(commands) {
+        for ((a, f), c) in self.agents.iter_mut().zip(&mut self.frames).zip(commands) {
             let [yaw, pitch, speed] = c.map(|x| if x.is_finite() { x.clamp(-1.0, 1.0) } else { 0.0 });
             a.yaw -= yaw * MAX_TURN; // positive steer_yaw turns right (clockwise)
             a.yaw =
@@ -249,7 +291,8 @@ impl World {
                 a.pitch = (a.pitch + pitch * MAX_TURN).clamp(-MAX_PITCH, MAX_PITCH);
             }
             a.speed = (a.speed + speed * MAX_ACCEL).clamp(self.min_speed, MAX_SPEED);
-            a.position += a.velocity();
+            *f = a.frame();
+            a.position += f.velocity;
         }
         for o in &mut self.obstacles {
             let s = o.velocity.norm();
@@ -285,8 +328,10 @@ impl World {
         let parts = self.task.parts();
         // Terminal: a collision with an obstacle or between agents.
         for (i, a) in self.agents.iter().enumerate() {
-            let hit_obstacle =
-                self.obstacles.iter().any(|o| (o.position - a.position).norm() < o.radius + AGENT_RADIUS);
+            let hit_obstacle = self.obstacles.iter().any(|o| {
+                let (d, r) = (o.position - a.position, o.radius + AGENT_RADIUS);
+                !beyond(&d, r, 0.0) && d.norm() < r
+            });
             let hit_agent =
                 self.agents[i + 1..].iter().any(|b| (b.position - a.position).norm() < 2.0 * AGENT_RADIUS);
             if hit_obstacle || hit_agent {
@@ -319,14 +364,14 @@ impl World {
         if parts.multi_agent() && self.agents.len() > 1 {
             let m = self.agents.len() - 1;
             for (i, a) in self.agents.iter().enumerate() {
-                let others = self.agents.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, b)| b);
+                let others = self.agents.iter().zip(&self.frames).enumerate().filter(|(j, _)| *j != i);
                 let (mut center, mut velocity) = (V::zeros(), V::zeros());
-                for b in others {
+                for (_, (b, f)) in others {
                     center += b.position / m as f64;
-                    velocity += b.velocity() / m as f64;
+                    velocity += f.velocity / m as f64;
                 }
                 if parts.alignment {
-                    let own = a.velocity();
+                    let own = self.frames[i].velocity;
                     let angle = if own.norm() > MIN_SPEED && velocity.norm() > MIN_SPEED {
                         own.angle(&velocity) / std::f64::consts::PI
                     } else {
@@ -348,6 +393,15 @@ impl World {
         }
         (r, None)
     }
+}
+
+/// Whether `|d| − r > range` is certain from one coordinate alone: the computed norm is never
+/// below a coordinate's magnitude (a sum of non-negative squares, rounded monotonically, and
+/// √(x²) = |x|), and rounding `· − r` is monotonic, so `|d_k| − r > range` implies
+/// `d.norm() − r > range` bit for bit. The exact, allocation-free cull that stands in for a
+/// spatial index (docs/simulator.md, "Speed").
+fn beyond(d: &V, r: f64, range: f64) -> bool {
+    d.x.abs() - r > range || d.y.abs() - r > range || d.z.abs() - r > range
 }
 
 /// Earliest `t ≥ 0` with `|d − w t| ≤ r` (`d` the other body's position relative to ours, `w`
@@ -384,6 +438,26 @@ mod tests {
         let north = Agent { yaw: std::f64::consts::FRAC_PI_2, ..a };
         let (th, _) = north.direction_of(&V::new(-1.0, 0.0, 0.0)); // west of a north-facing agent
         assert!((th + std::f64::consts::FRAC_PI_2).abs() < 1e-12, "to the left is -π/2: {th}");
+    }
+
+    /// The cull never drops a body the full test keeps: over random offsets (many at the
+    /// boundary), `beyond` implies `norm − r > range`.
+    #[test]
+    fn the_cull_implies_the_distance_test() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut culled = 0;
+        for _ in 0..200_000 {
+            let r = rng.random_range(0.0..8.0);
+            let range = if rng.random_bool(0.5) { SENSOR_RANGE } else { 0.0 };
+            let edge = range + r;
+            let c = |rng: &mut ChaCha8Rng| edge * rng.random_range(-1.0..1.0) * rng.random_range(0.9..1.1);
+            let d = V::new(c(&mut rng), c(&mut rng), if rng.random_bool(0.5) { 0.0 } else { c(&mut rng) });
+            if beyond(&d, r, range) {
+                culled += 1;
+                assert!(d.norm() - r > range, "{d:?} {r} {range}");
+            }
+        }
+        assert!(culled > 10_000, "the cull is exercised: {culled}");
     }
 
     #[test]
