@@ -31,13 +31,13 @@ fn sarsa_learns_a_corridor() {
         for _ in 0..200 {
             s = if a == 1 { s + 1 } else { s.saturating_sub(1) };
             if s == n - 1 {
-                l.learn(&mut tr, -1.0, None, &mut scratch);
+                l.learn(&mut tr, -1.0, None, 1.0, &mut scratch);
                 break;
             }
             l.q_values(&one_hot(s), &mut scratch);
             a = l.choose(&scratch.q, &mut rng);
             let next = scratch.q[a];
-            l.learn(&mut tr, -1.0, Some(next), &mut scratch);
+            l.learn(&mut tr, -1.0, Some(next), 1.0, &mut scratch);
             l.mark(&mut tr, &one_hot(s), a, &mut scratch);
         }
     }

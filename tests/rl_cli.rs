@@ -301,3 +301,33 @@ fn run_directories_lock_refuse_reuse_and_replace_symlinks() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&victims);
 }
+
+#[test]
+fn a_team_shares_its_networks_without_diverging() {
+    // Seed 3 of composite RL on FLOCKING-CA 2-D drove the shared networks to NaN within
+    // 12,000 updates while every agent's update took the whole α (docs/rl.md): each of a team's
+    // agents now takes α / agents, and a diverged run stops with an error instead of scoring.
+    let out = temp("team-diverge");
+    let o = fzb([
+        "learn",
+        "examples/flocking_ca.fzb",
+        "--behavior",
+        "flocking_ca",
+        "--level",
+        "full",
+        "--task",
+        "flocking-ca-2d",
+        "--updates",
+        "12000",
+        "--every",
+        "6000",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&o);
+    let nets = std::fs::read_to_string(out.join("best-networks.json")).unwrap();
+    assert!(!nets.contains("null"), "the best networks hold non-finite weights");
+    let _ = std::fs::remove_dir_all(&out);
+}

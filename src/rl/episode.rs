@@ -98,7 +98,8 @@ impl Brain {
                 let tr = &mut self.traces[m][i];
                 let r = std::mem::take(&mut self.pending[m][i]);
                 let next = self.scratch[m].q[a];
-                self.learners[m].learn(tr, r, Some(next), &mut self.scratch[m]);
+                let share = 1.0 / self.pending[m].len() as f64;
+                self.learners[m].learn(tr, r, Some(next), share, &mut self.scratch[m]);
                 self.learners[m].mark(tr, &self.features[m], a, &mut self.scratch[m]);
             }
         }
@@ -120,9 +121,10 @@ impl Brain {
             return;
         }
         for m in 0..self.learners.len() {
+            let share = 1.0 / self.traces[m].len() as f64;
             for i in 0..self.traces[m].len() {
                 let r = std::mem::take(&mut self.pending[m][i]);
-                self.learners[m].learn(&mut self.traces[m][i], r, None, &mut self.scratch[m]);
+                self.learners[m].learn(&mut self.traces[m][i], r, None, share, &mut self.scratch[m]);
             }
         }
     }

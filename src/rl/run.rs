@@ -198,6 +198,18 @@ pub fn run(
             }
         })?;
         cp.learners = std::mem::take(&mut agent.brain().learners);
+        // A diverged network (non-finite weights) acts as some constant policy and could still
+        // be picked as the best of run: stop instead (docs/rl.md, "Known problem").
+        if let Some(l) =
+            cp.learners.iter().find(|l| l.nets.iter().any(|n| n.weights.iter().any(|w| !w.is_finite())))
+        {
+            return Err(format!(
+                "the Q-networks diverged: non-finite weights after {} updates (episode {}); \
+                 docs/rl.md, \"Known problem\"",
+                l.updates,
+                cp.episodes + 1
+            ));
+        }
         cp.episodes += 1;
         cp.recent.push(result.reward);
         cp.next_snapshot = next;

@@ -269,11 +269,22 @@ impl Learner {
     /// Learns from the marked pair: `r` was received after it, and `next` is `Some(Q(s', a'))`
     /// unless `s'` is terminal. Decays the traces. No-op when no pair is marked. Marks the
     /// networks it moves as stale in `scratch`'s Q cache.
-    pub fn learn(&mut self, traces: &mut Traces, r: f64, next: Option<f64>, scratch: &mut Scratch) {
+    ///
+    /// `share` scales the step size: a team's agents all update the one shared set of networks
+    /// at every step, so each update takes `1 / agents` of α and a team step moves the weights
+    /// about as far as one agent's step would (1 for a single agent: the same bits as α alone).
+    pub fn learn(
+        &mut self,
+        traces: &mut Traces,
+        r: f64,
+        next: Option<f64>,
+        share: f64,
+        scratch: &mut Scratch,
+    ) {
         let Some((_, q_sa)) = traces.marked.take() else { return };
         let p = &self.params;
         let delta = r + next.map_or(0.0, |q| p.gamma * q) - q_sa;
-        let (step, mu, decay) = (p.alpha * delta, p.momentum, p.gamma * p.lambda);
+        let (step, mu, decay) = (p.alpha * share * delta, p.momentum, p.gamma * p.lambda);
         if self.moving.len() != self.nets.len() {
             self.moving = vec![true; self.nets.len()];
         }
@@ -408,7 +419,7 @@ mod tests {
         assert!((tr.marked.unwrap().1 - q).abs() < 1e-12);
         // r = 1, Q(s', a') = 0.5: δ = 1 + 0.99·0.5 − Q.
         let delta = 1.0 + 0.99 * 0.5 - q;
-        l.learn(&mut tr, 1.0, Some(0.5), &mut s);
+        l.learn(&mut tr, 1.0, Some(0.5), 1.0, &mut s);
         // ∂Q/∂w1 = v1 h1 (1 − h1) x, ∂Q/∂b1 = v1 h1 (1 − h1), ∂Q/∂v1 = h1, ∂Q/∂c = 1.
         let g = [
             h1 * (1.0 - h1) * 2.0,
@@ -429,10 +440,10 @@ mod tests {
         assert_eq!(l.nets[1].weights, before1, "a network without trace does not move");
         assert_eq!(l.updates, 1);
         // A second update with no marked pair is a no-op; momentum carries the next change.
-        l.learn(&mut tr, 5.0, None, &mut s);
+        l.learn(&mut tr, 5.0, None, 1.0, &mut s);
         assert_eq!(l.updates, 1);
         tr.marked = Some((0, 0.0));
-        l.learn(&mut tr, 0.0, None, &mut s);
+        l.learn(&mut tr, 0.0, None, 1.0, &mut s);
         let dw0 = 0.01 * delta * g[6];
         assert!((l.velocity[0][6] - 0.5 * dw0).abs() < 1e-12, "δ = 0: only momentum moves");
     }
@@ -446,7 +457,7 @@ mod tests {
         let (mut tr, mut s) = (l.traces(), l.scratch());
         for _ in 0..5 {
             l.mark(&mut tr, &[1.0, 0.0], 0, &mut s);
-            l.learn(&mut tr, 0.0, Some(0.0), &mut s);
+            l.learn(&mut tr, 0.0, Some(0.0), 1.0, &mut s);
         }
         let mut g = vec![0.0; l.nets[0].weights.len()];
         let mut act = vec![0.0; l.nets[0].hidden];
@@ -530,7 +541,7 @@ mod tests {
                     .collect();
             let (a, r, next) =
                 (rng.random_range(0..3), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-            sparse.learn(&mut tr[i], r, Some(next), &mut s);
+            sparse.learn(&mut tr[i], r, Some(next), 1.0, &mut s);
             sparse.mark(&mut tr[i], &x, a, &mut s);
             let (e, marked) = &mut de[i];
             dense_step(&mut dense, e, marked, r, Some(next));
@@ -564,7 +575,7 @@ mod tests {
             }
             let a = l.choose(&s.q, &mut rng);
             let next = s.q[a];
-            l.learn(&mut tr, rng.random_range(-1.0..1.0), Some(next), &mut s);
+            l.learn(&mut tr, rng.random_range(-1.0..1.0), Some(next), 1.0, &mut s);
             l.mark(&mut tr, &x, a, &mut s);
         }
     }
