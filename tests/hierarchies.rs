@@ -11,10 +11,13 @@ use fzb::rl::{Encoding, Method, MotorActions, Options, Problem};
 use fzb::sim::Task;
 
 /// (file stem = root composite = hierarchy, task, hierarchy levels, all actions, pruned).
-const HIERARCHIES: [(&str, &str, usize, usize, usize); 7] = [
+const HIERARCHIES: [(&str, &str, usize, usize, usize); 10] = [
     ("flocking_ca_2level", "flocking-ca-2d", 2, 625, 369),
     ("flocking_ca_gs_2level", "flocking-ca-gs-2d", 2, 3_125, 2_101),
     ("flocking_ca_gs_ra_2level", "flocking-ca-gs-ra-2d", 2, 15_625, 11_529),
+    ("flocking_ca_2level_3d", "flocking-ca-3d", 2, 625, 369),
+    ("flocking_ca_gs_2level_3d", "flocking-ca-gs-3d", 2, 3_125, 2_101),
+    ("flocking_ca_gs_ra_2level_3d", "flocking-ca-gs-ra-3d", 2, 15_625, 11_529),
     ("flocking_ca_gs_reuse", "flocking-ca-gs-2d", 3, 125, 61),
     ("flocking_ca_gs_ra_reuse", "flocking-ca-gs-ra-2d", 3, 625, 369),
     ("flocking_ca_gs_reuse_3d", "flocking-ca-gs-3d", 3, 125, 61),
@@ -71,6 +74,58 @@ fn every_level_of_the_new_hierarchies_checks_and_compiles() {
         names.sort();
         assert_eq!(names, ["full", "large", "medium", "minimal", "small"], "{stem}: the seed's levels");
     }
+}
+
+/// Real 3-D abstraction levels (seed §6.2) in every 3-D example: in each composite, Full reads
+/// the pitch Φ of every direction whose yaw Θ it reads, Large |Φ| beside every |Θ|, and Medium
+/// reads no separate angle at all (only max(|Θ|, |Φ|), `*_dir_max_abs`).
+#[test]
+fn every_3d_composite_reads_phi_at_full_and_large() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
+    let mut stems: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.unwrap().file_name().into_string().ok())
+        .filter_map(|n| n.strip_suffix("_3d.fzb").map(|s| format!("{s}_3d")))
+        .collect();
+    stems.sort();
+    let (mut composites, mut checked_levels) = (0, 0);
+    for stem in &stems {
+        let (path, files) = files(stem);
+        let model = fzb::check(&path, &files).model.unwrap_or_else(|| panic!("{stem} checks"));
+        for behavior in model.behaviors() {
+            let BehaviorKind::Composite { children, levels, .. } = &behavior.kind else { continue };
+            if children.len() < 2 {
+                continue; // primitive_tasks_3d.fzb's wrappers run one primitive task alone
+            }
+            composites += 1;
+            for level in levels {
+                let reads: Vec<&str> = level.reads.iter().map(|&v| model.var(v).name.as_str()).collect();
+                let at = format!("{stem}: {}.{} reads {reads:?}", behavior.name, level.name);
+                let (theta, phi) = match level.name.as_str() {
+                    "full" => ("_theta", "_phi"),
+                    "large" => ("_theta_abs", "_phi_abs"),
+                    "medium" => {
+                        assert!(!reads.iter().any(|r| r.contains("_theta") || r.contains("_phi")), "{at}");
+                        checked_levels += 1;
+                        continue;
+                    }
+                    _ => continue,
+                };
+                let directions: Vec<&str> = reads.iter().filter_map(|r| r.strip_suffix(theta)).collect();
+                assert!(!directions.is_empty(), "{at}: no direction at all");
+                for d in directions {
+                    assert!(
+                        reads.contains(&format!("{d}{phi}").as_str()),
+                        "{at}: {d}{theta} without {d}{phi}"
+                    );
+                }
+                checked_levels += 1;
+            }
+        }
+    }
+    // every composite of every 3-D example has the three levels; 18 composites in 11 files today
+    assert_eq!(checked_levels, 3 * composites, "{stems:?}");
+    assert!(composites >= 18, "{stems:?}: {composites} composites");
 }
 
 #[test]
