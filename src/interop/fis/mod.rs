@@ -22,6 +22,7 @@ use super::codes::InteropCode as C;
 use super::expr;
 use super::ir::*;
 use super::text::{did_you_mean, linear_count, number, parameter_count};
+use super::vocab;
 use crate::diagnostic::Diagnostics;
 use crate::math::MathExpr;
 use crate::membership::{Shape, ShapeKind};
@@ -62,29 +63,6 @@ const HEDGE_CODES: [(f64, &[Hedge]); 6] = [
     (0.3, &[Hedge::Extremely]),
     (0.4, &[Hedge::Very, Hedge::Very]),
     (0.99, &[Hedge::Any]),
-];
-
-/// FIS names of t-norms and s-norms (MATLAB's, then fuzzylite's).
-const TNORM_NAMES: [(&str, TNorm); 7] = [
-    ("min", TNorm::Min),
-    ("prod", TNorm::Product),
-    ("bounded_difference", TNorm::BoundedDifference),
-    ("drastic_product", TNorm::DrasticProduct),
-    ("einstein_product", TNorm::EinsteinProduct),
-    ("hamacher_product", TNorm::HamacherProduct),
-    ("nilpotent_minimum", TNorm::NilpotentMinimum),
-];
-
-const SNORM_NAMES: [(&str, SNorm); 9] = [
-    ("max", SNorm::Max),
-    ("probor", SNorm::AlgebraicSum),
-    ("sum", SNorm::UnboundedSum),
-    ("bounded_sum", SNorm::BoundedSum),
-    ("normalized_sum", SNorm::NormalizedSum),
-    ("drastic_sum", SNorm::DrasticSum),
-    ("einstein_sum", SNorm::EinsteinSum),
-    ("hamacher_sum", SNorm::HamacherSum),
-    ("nilpotent_maximum", SNorm::NilpotentMaximum),
 ];
 
 /// FIS defuzzifiers (`None`: weighted, average or sum).
@@ -301,15 +279,15 @@ impl Reader<'_> {
                 "Name" => engine.name = v.to_string(),
                 // The type is the defuzzifier's and the terms' (`Type` is informational).
                 "Type" | "Version" | "NumInputs" | "NumOutputs" | "NumRules" => {}
-                "AndMethod" | "ImpMethod" => match TNORM_NAMES.iter().find(|(n, _)| *n == v) {
-                    Some((_, t)) if l.key == "AndMethod" => s.and = *t,
-                    Some((_, t)) => s.imp = *t,
-                    None => self.unknown(l, v, at, lookup(&TNORM_NAMES.map(|t| t.0))),
+                "AndMethod" | "ImpMethod" => match vocab::from_fis(vocab::TNORMS, v) {
+                    Some(t) if l.key == "AndMethod" => s.and = t,
+                    Some(t) => s.imp = t,
+                    None => self.unknown(l, v, at, did_you_mean(v, vocab::fis_names(vocab::TNORMS))),
                 },
-                "OrMethod" | "AggMethod" => match SNORM_NAMES.iter().find(|(n, _)| *n == v) {
-                    Some((_, o)) if l.key == "OrMethod" => s.or = *o,
-                    Some((_, o)) => s.agg = *o,
-                    None => self.unknown(l, v, at, lookup(&SNORM_NAMES.map(|t| t.0))),
+                "OrMethod" | "AggMethod" => match vocab::from_fis(vocab::SNORMS, v) {
+                    Some(o) if l.key == "OrMethod" => s.or = o,
+                    Some(o) => s.agg = o,
+                    None => self.unknown(l, v, at, did_you_mean(v, vocab::fis_names(vocab::SNORMS))),
                 },
                 "DefuzzMethod" => match DEFUZZ_NAMES.iter().find(|(n, _)| *n == v) {
                     Some((n, _)) => s.defuzz = (n.to_string(), Some(self.span(at))),

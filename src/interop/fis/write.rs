@@ -10,7 +10,8 @@
 
 use std::fmt::Write;
 
-use super::{DEFUZZ_NAMES, HEDGE_CODES, MFS, SNORM_NAMES, TNORM_NAMES};
+use super::super::vocab;
+use super::{DEFUZZ_NAMES, HEDGE_CODES, MFS};
 use crate::diagnostic::Diagnostic;
 use crate::interop::codes::InteropCode as C;
 use crate::interop::expr;
@@ -23,11 +24,11 @@ use crate::plan::{Activation, FlatDefuzzifier, Weighted};
 use crate::source::Span;
 
 fn tnorm(t: TNorm) -> &'static str {
-    TNORM_NAMES.iter().find(|(_, x)| *x == t).map_or("min", |(n, _)| n)
+    vocab::fis(vocab::TNORMS, t).unwrap_or("min")
 }
 
 fn snorm(s: SNorm) -> &'static str {
-    SNORM_NAMES.iter().find(|(_, x)| *x == s).map_or("max", |(n, _)| n)
+    vocab::fis(vocab::SNORMS, s).unwrap_or("max")
 }
 
 /// `'type',[params]` of a term, and whether MATLAB reads it (`false`: fuzzylite's extension);
