@@ -590,6 +590,39 @@ fn ge_settings_come_from_a_parameter_file_and_options() {
     assert!(err.contains("crossover_probability"), "{err}");
 }
 
+/// Sensible (ramped half-and-half) and PI-grow initialisation read each genome off a derivation
+/// tree of the derived grammar, so every individual of generation 0 maps to a valid ruleset,
+/// which random genomes do not promise; the same seed gives the same run; a depth limit below the
+/// grammar's smallest tree is refused with its name.
+#[test]
+fn tree_initialisations_start_from_valid_rulesets() {
+    let dir = Scratch::new("ge-init");
+    let csv = |d: &str| std::fs::read_to_string(Path::new(d).join("generations.csv")).unwrap();
+    let first_valid = |d: &str| -> f64 {
+        let text = csv(d);
+        let row = text.lines().nth(1).unwrap().to_string();
+        row.split(',').nth(3).unwrap().parse().unwrap()
+    };
+    let mut runs = Vec::new();
+    for (name, init) in [("sensible", "sensible"), ("rhh", "rhh"), ("pi", "pi-grow")] {
+        let out = dir.path(name);
+        exits(&evolve_small(&out, &["--init", init, "--max-init-depth", "7"]), 0);
+        assert_eq!(first_valid(&out), 1.0, "{init}: generation 0 all valid\n{}", csv(&out));
+        let written = std::fs::read_to_string(Path::new(&out).join("params.toml")).unwrap();
+        assert!(written.contains("max_init_depth = 7"), "{written}");
+        runs.push(csv(&out));
+    }
+    assert_eq!(runs[0], runs[1], "`rhh` is another name of `sensible`");
+    assert_ne!(runs[0], runs[2], "PI grow grows other trees");
+    let toml = dir.write("pi.toml", "init = \"pi-grow\"\nmax_init_depth = 7\npopulation = 9\n");
+    let from_file = dir.path("pi-file");
+    exits(&evolve_small(&from_file, &["--params", &toml]), 0);
+    assert_eq!(csv(&from_file), runs[2], "the same settings from a file: the same run");
+    let (_, err) =
+        exits(&evolve_small(&dir.path("shallow"), &["--init", "sensible", "--max-init-depth", "3"]), 1);
+    assert!(err.contains("max_init_depth") && err.contains("5 deep"), "{err}");
+}
+
 /// docs/evolution.md's worked example, from the files in the page itself (`<!-- file: NAME -->`
 /// before a fenced block), with its commands as written there but 2 generations.
 #[test]

@@ -114,6 +114,9 @@ struct GeSettings {
     /// How the first generation is made [default: random].
     #[arg(long, value_enum)]
     init: Option<ge::params::Init>,
+    /// Deepest derivation tree of `sensible` and `pi-grow` initialisation [default: 10].
+    #[arg(long)]
+    max_init_depth: Option<usize>,
     /// Invalid individuals: penalised (fitness −1e6) or left out of tournaments [default: penalise].
     #[arg(long, value_enum)]
     invalid: Option<ge::params::Invalid>,
@@ -135,6 +138,7 @@ impl GeSettings {
             max_genome_length: self.max_genome_length,
             max_wraps: self.max_wraps,
             init: self.init,
+            max_init_depth: self.max_init_depth,
             invalid: self.invalid,
         }
     }

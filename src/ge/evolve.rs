@@ -3,7 +3,7 @@
 //! elitism; best-of-generation scored on validation, best-of-run on test. The operators and
 //! their rates can be changed ([`super::params`]: two-point crossover, per-codon mutation,
 //! elitism, a genome length limit, the mapping's wraps, invalid individuals left out of
-//! tournaments).
+//! tournaments, a first generation grown from derivation trees: [`super::init`]).
 //!
 //! Reproducible bit for bit: each generation's random numbers come from its own ChaCha8 stream,
 //! seeded by the run's seed and the generation number, so a run resumed from a checkpoint takes
@@ -52,12 +52,19 @@ pub struct Config {
     pub max_wraps: usize,
     #[serde(default)]
     pub init: Init,
+    /// The deepest derivation tree of a tree initialisation (PonyGE2's `MAX_INIT_TREE_DEPTH`).
+    #[serde(default = "default_init_depth")]
+    pub max_init_depth: usize,
     #[serde(default)]
     pub invalid: Invalid,
 }
 
 fn default_wraps() -> usize {
     2
+}
+
+fn default_init_depth() -> usize {
+    10
 }
 
 impl Default for Config {
@@ -78,6 +85,7 @@ impl Default for Config {
             max_genome_length: None,
             max_wraps: default_wraps(),
             init: Init::Random,
+            max_init_depth: default_init_depth(),
             invalid: Invalid::Penalise,
         }
     }
@@ -232,7 +240,17 @@ pub fn run(
         }
         None => {
             let mut rng = stream(config.seed, usize::MAX);
-            let population = (0..config.population).map(|_| random_genome(&mut rng, config)).collect();
+            let population = match config.init {
+                Init::Random => (0..config.population).map(|_| random_genome(&mut rng, config)).collect(),
+                Init::Sensible | Init::PiGrow => super::init::population(
+                    &mut rng,
+                    &problem.compiled,
+                    problem.map_options,
+                    config.population,
+                    config.max_init_depth,
+                    config.init == Init::Sensible,
+                )?,
+            };
             Checkpoint {
                 format: 1,
                 config: config.clone(),

@@ -9,6 +9,7 @@
 
 pub mod derive;
 pub mod evolve;
+pub mod init;
 pub mod monolithic;
 pub mod params;
 pub mod plot;

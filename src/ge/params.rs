@@ -40,6 +40,13 @@ pub enum Init {
     /// Random genomes of `min_codons`–`max_codons` codons (the seed's).
     #[default]
     Random,
+    /// PonyGE2's sensible initialisation (`rhh`): ramped half-and-half derivation trees, half
+    /// grown and half full, at depths up to `max_init_depth` (`super::init`).
+    #[serde(alias = "rhh", alias = "ramped-half-and-half")]
+    #[value(alias = "rhh", alias = "ramped-half-and-half")]
+    Sensible,
+    /// PonyGE2's position-independent grow (`PI_grow`), ramped to `max_init_depth`.
+    PiGrow,
 }
 
 /// A parameter file: every key is optional; a missing key keeps the default (table 6.5).
@@ -59,6 +66,7 @@ pub struct Params {
     pub max_genome_length: Option<usize>,
     pub max_wraps: Option<usize>,
     pub init: Option<Init>,
+    pub max_init_depth: Option<usize>,
     pub invalid: Option<Invalid>,
 }
 
@@ -87,6 +95,7 @@ impl Params {
             max_genome_length,
             max_wraps,
             init,
+            max_init_depth,
             invalid
         )
     }
@@ -110,6 +119,7 @@ impl Params {
             max_genome_length: self.max_genome_length.or(d.max_genome_length),
             max_wraps: self.max_wraps.unwrap_or(d.max_wraps),
             init: self.init.unwrap_or(d.init),
+            max_init_depth: self.max_init_depth.unwrap_or(d.max_init_depth),
             invalid: self.invalid.unwrap_or(d.invalid),
         };
         validate(&c)?;
@@ -150,6 +160,9 @@ fn validate(c: &Config) -> Result<(), String> {
             ));
         }
     }
+    if c.max_init_depth < 1 {
+        return Err("`max_init_depth` must be at least 1".into());
+    }
     if c.elitism > c.population {
         return Err(format!("`elitism` ({}) is larger than the population ({})", c.elitism, c.population));
     }
@@ -172,6 +185,7 @@ pub fn to_toml(config: &Config) -> String {
         max_genome_length: config.max_genome_length,
         max_wraps: Some(config.max_wraps),
         init: Some(config.init),
+        max_init_depth: Some(config.max_init_depth),
         invalid: Some(config.invalid),
     };
     toml::to_string(&p).unwrap_or_default()
