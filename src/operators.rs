@@ -94,6 +94,16 @@ keyword_enum! {
         SmallestOfMaximum = "smallest_of_maximum",
         LargestOfMaximum = "largest_of_maximum",
         WeightedAverage = "weighted_average",
+        WeightedSum = "weighted_sum",
+    }
+}
+
+impl Defuzzifier {
+    /// `weighted_average` and `weighted_sum`: they weigh each activated term's value (a
+    /// Takagi-Sugeno term's, a Tsukamoto term's inverse, any other term's centroid) instead of
+    /// defuzzifying a set.
+    pub fn is_weighted(self) -> bool {
+        matches!(self, Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum)
     }
 }
 

@@ -288,21 +288,26 @@ fn activation_highest_fires_only_the_strongest_rule() {
     assert!(d.help.as_deref().unwrap_or("").contains("all, highest"), "{:?}", d.help);
 }
 
+/// `examples/heater.fzb` with the heater's three terms `[off, low, high]` replaced and the
+/// hierarchy defuzzifying by `defuzzifier`.
+fn heater_with(terms: [&str; 3], defuzzifier: &str) -> String {
+    let path = format!("{}/examples/heater.fzb", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    text.replace("    off  = triangle(0, 0, 5);", &format!("    off  = {};", terms[0]))
+        .replace("    low  = triangle(0, 5, 10);", &format!("    low  = {};", terms[1]))
+        .replace("    high = triangle(5, 10, 10);", &format!("    high = {};", terms[2]))
+        .replace(
+            "    level full;\n}",
+            &format!("    level full;\n    operators {{ defuzzifier = {defuzzifier}; }}\n}}"),
+        )
+}
+
 /// A zero-order Takagi-Sugeno output in `.fzb`: `constant` terms under `weighted_average` are
 /// their values, weighted by DOA × activation. The heater at 25° (cold 0.75, cool 0.25): cold →
 /// `high = constant(9)`, cool → `low = constant(4)`, so (0.75 · 9 + 0.25 · 4) / 1.
 #[test]
 fn constant_terms_are_zero_order_takagi_sugeno() {
-    let path = format!("{}/examples/heater.fzb", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap();
-    let sugeno = text
-        .replace("    off  = triangle(0, 0, 5);", "    off  = constant(0);")
-        .replace("    low  = triangle(0, 5, 10);", "    low  = constant(4);")
-        .replace("    high = triangle(5, 10, 10);", "    high = constant(9);")
-        .replace(
-            "    level full;\n}",
-            "    level full;\n    operators { defuzzifier = weighted_average; }\n}",
-        );
+    let sugeno = heater_with(["constant(0)", "constant(4)", "constant(9)"], "weighted_average");
     let plan = plan_of(&sugeno, None);
     assert_eq!(plan.format_version, fzb::plan::WEIGHTED_FORMAT_VERSION, "a plan with constant terms");
     let json = serde_json::to_string(&plan).unwrap();
@@ -330,4 +335,57 @@ fn constant_terms_are_zero_order_takagi_sugeno() {
     e.eval(&[25.0]).unwrap();
     let expected = 0.75 * (0.3 * 25.0 + 1.0) + 0.25 * 4.0;
     assert!((e.outputs()[0] - expected).abs() < 1e-12, "{} vs {expected}", e.outputs()[0]);
+}
+
+/// `weighted_sum` is fuzzylite's `WeightedSum`: `Σ w_t v_t` without the division. With `very
+/// low` the heater's weights at 25° are 0.75 and 0.25² (not summing to 1), so the sum and the
+/// average differ.
+#[test]
+fn weighted_sum_does_not_divide() {
+    let sugeno = |defuzzifier: &str| {
+        heater_with(["constant(0)", "constant(4)", "constant(9)"], defuzzifier)
+            .replace("then heater is low;", "then heater is very low;")
+    };
+    // The weights are DOA × activation: the primitive's DOA (`heat is FULL` fired to 0.75) is
+    // not 1, and a sum, unlike an average, keeps it.
+    let eval = |text: &str| {
+        let plan = plan_of(text, None);
+        let heat = plan.behaviors.iter().position(|b| b.name == "heat").unwrap();
+        let json = serde_json::to_string(&plan).unwrap();
+        let mut e = Engine::new(Plan::from_json(&json).expect("reads back"));
+        e.eval(&[25.0]).unwrap();
+        (plan.format_version, e.outputs()[0], e.doas()[heat])
+    };
+    let (w, c) = (0.75 * 9.0 + 0.0625 * 4.0, 0.75 + 0.0625);
+    let (format, sum, doa) = eval(&sugeno("weighted_sum"));
+    assert_eq!(format, fzb::plan::WEIGHTED_FORMAT_VERSION);
+    assert!(doa > 0.5 && doa < 1.0, "{doa}");
+    assert!((sum - doa * w).abs() < 1e-12, "{sum} vs {}", doa * w);
+    let (_, average, _) = eval(&sugeno("weighted_average"));
+    assert!((average - w / c).abs() < 1e-12, "{average} vs {}", w / c);
+    // Constant terms under another defuzzifier are still refused, naming both weighted ones.
+    let checked = fzb::check_source("test.fzb", &sugeno("centroid"));
+    let shown = fzb::render::short(&checked.diagnostics, &checked.sources);
+    assert!(shown.contains("E0505") && shown.contains("weighted_sum"), "{shown}");
+}
+
+/// A Tsukamoto output in `.fzb`: under a weighted defuzzifier, an output whose terms are all
+/// monotonic takes each activated term's inverse at its activation (fuzzylite's `Tsukamoto`).
+/// The heater at 25°: cold 0.75 → `high = ramp(5, 10)` at 0.75 is 8.75; cool 0.25 → `low =
+/// ramp(0, 10)` at 0.25 is 2.5.
+#[test]
+fn monotonic_terms_under_a_weighted_defuzzifier_are_tsukamoto() {
+    let tsukamoto = heater_with(["ramp(5, 0)", "ramp(0, 10)", "ramp(5, 10)"], "weighted_average");
+    let plan = plan_of(&tsukamoto, None);
+    assert_eq!(plan.format_version, fzb::plan::WEIGHTED_FORMAT_VERSION, "a Tsukamoto plan");
+    let mut e = Engine::new(plan.validated().unwrap());
+    e.eval(&[25.0]).unwrap();
+    let expected = 0.75 * 8.75 + 0.25 * 2.5;
+    assert!((e.outputs()[0] - expected).abs() < 1e-12, "{} vs {expected}", e.outputs()[0]);
+    // One term that is not monotonic: the output is not Tsukamoto; each term stands for its
+    // centroid again (the triangle's is 5).
+    let mixed = tsukamoto.replace("    low  = ramp(0, 10);", "    low  = triangle(0, 5, 10);");
+    let mut e = Engine::new(plan_of(&mixed, None).validated().unwrap());
+    e.eval(&[25.0]).unwrap();
+    assert!((e.outputs()[0] - expected).abs() > 0.1, "{}", e.outputs()[0]);
 }

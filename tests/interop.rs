@@ -1028,8 +1028,8 @@ fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
     let ts = (0.25 * 0.5 + 0.75 * -0.25 + 0.75 * 2.25) / (0.25 + 0.75 + 0.75);
     assert!((engine.outputs()[0] - ts).abs() < 1e-12, "{}", engine.outputs()[0]);
     assert!((engine.outputs()[1] - 0.75 * (0.2 + 0.6 * 0.75)).abs() < 1e-12, "{}", engine.outputs()[1]);
-    // fzb's FLL and FCL of it read back to the same values; .fzb cannot express it (a Tsukamoto
-    // output, a one-point range).
+    // fzb's FLL and FCL of it read back to the same values; .fzb cannot express it (a one-point
+    // range; a rule block whose outputs defuzzify differently), though its Tsukamoto output it can.
     let i = import("sugeno.fll", SUGENO.as_bytes(), ImportOptions::default());
     let e = i.engine.unwrap();
     for (name, (text, diags)) in [("a.fll", interop::to_fll(&e)), ("a.fcl", interop::to_fcl(&e, &i.sources))]
@@ -1047,7 +1047,8 @@ fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
     let (_, diags) = interop::to_fzb(&e, &i.sources, "sugeno.fll");
     let errors: Vec<&str> =
         diags.iter().filter(|d| d.severity == Severity::Error).map(|d| d.message.as_str()).collect();
-    assert!(errors.iter().any(|m| m.contains("no Tsukamoto outputs")), "{errors:?}");
+    assert!(!errors.iter().any(|m| m.contains("Tsukamoto")), "{errors:?}");
+    assert!(errors.iter().any(|m| m.contains("defuzzify differently")), "{errors:?}");
     assert!(errors.iter().any(|m| m.contains("intervals, not the point 0")), "{errors:?}");
     // Without the WeightedSum output FCL expresses it: COGS over fuzzylite's terms.
     let text = SUGENO.replace("WeightedSum Automatic", "WeightedAverage Automatic");
@@ -1062,4 +1063,26 @@ fn takagi_sugeno_and_tsukamoto_outputs_evaluate_and_round_trip() {
         b.eval(&x).unwrap();
         assert_eq!(a.outputs(), b.outputs(), "{x:?}\n{fcl}");
     }
+}
+
+/// A `WeightedSum` engine through `.fzb`: `weighted_sum` there too, `Σ w z` without the division
+/// (none of the reference engines uses it). With `very high` the weights do not sum to 1, so an
+/// average would differ; rows where no rule fires are fuzzylite's nan and fzb's 0.
+#[test]
+fn a_weighted_sum_engine_converts_to_weighted_sum() {
+    let text = "Engine: ws\nInputVariable: a\n  enabled: true\n  range: 0.000 1.000\n  term: low Ramp 1.000 0.000\n  term: high Ramp 0.000 1.000\nOutputVariable: y\n  enabled: true\n  range: 0.000 10.000\n  lock-range: true\n  aggregation: none\n  defuzzifier: WeightedSum TakagiSugeno\n  default: nan\n  term: small Constant 2.000\n  term: big Constant 8.000\nRuleBlock: \n  enabled: true\n  conjunction: none\n  disjunction: none\n  implication: none\n  activation: General\n  rule: if a is low then y is small\n  rule: if a is very high then y is big\n";
+    let original = plan("ws.fll", text);
+    let rows = grid(&original, 11);
+    let want = evaluate(original, &rows);
+    assert_eq!(want[5], [0.5 * 2.0 + 0.25 * 8.0], "a sum, not an average");
+    let i = import(
+        "ws.fll",
+        text.as_bytes(),
+        ImportOptions { compat: Compat::Fuzzylite8, ..ImportOptions::default() },
+    );
+    let (fzb_text, diags) = interop::to_fzb(&i.engine.unwrap(), &i.sources, "ws.fll");
+    assert!(diags.iter().all(|d| d.severity != Severity::Error), "{fzb_text}");
+    assert!(fzb_text.contains("defuzzifier = weighted_sum;"), "{fzb_text}");
+    let got = evaluate(fzb_plan(&fzb_text), &rows);
+    assert_close("ws → .fzb", &want, &got, 1e-12, Some(&[0.0]));
 }

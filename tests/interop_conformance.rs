@@ -415,7 +415,8 @@ fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
             b.eval(&x).unwrap();
             for (k, &v) in a.plan().outputs.iter().enumerate() {
                 let (lo, hi) = (a.plan().var(v).min, a.plan().var(v).max);
-                if !b.outputs()[k].is_nan() {
+                // (fuzzylite's output is infinite where a sigmoid's inverse is; fzb's the bound)
+                if b.outputs()[k].is_finite() {
                     worst = worst.max((a.outputs()[k] - b.outputs()[k].clamp(lo, hi)).abs());
                 }
             }
@@ -429,7 +430,7 @@ fn fuzzylite6_takagi_sugeno_and_tsukamoto_examples_match() {
         });
     }
     print_table("Takagi-Sugeno engines through .fzb", &rows[88..]);
-    assert_eq!(to_fzb, 16, "every Takagi-Sugeno engine that .fzb expresses");
+    assert_eq!(to_fzb, 17, "every Takagi-Sugeno engine that .fzb expresses, and the Tsukamoto one");
     print_table("fuzzylite 6 Takagi-Sugeno and Tsukamoto examples (FLL, then FCL) vs their .fld", &rows);
     let failed: Vec<&str> = rows.iter().filter(|r| !r.ok()).map(|r| r.example.as_str()).collect();
     assert!(failed.is_empty(), "beyond tolerance: {failed:?}");

@@ -306,7 +306,7 @@ impl Checker<'_> {
                 );
                 ok &= self.functions_read_inputs(var);
                 let constant = self.model.var(var).terms.iter().find(|t| t.shape.is_takagi_sugeno());
-                if let (Some(t), false) = (constant, d == Defuzzifier::WeightedAverage) {
+                if let (Some(t), false) = (constant, d.is_weighted()) {
                     let d = Diagnostic::error(
                         CheckCode::ConflictingOutput,
                         format!(
@@ -320,7 +320,7 @@ impl Checker<'_> {
                         "this ruleset",
                     )
                     .with_label(t.span, "a Takagi-Sugeno term")
-                    .with_help("constant terms and functions of inputs are values, not membership functions: set `defuzzifier = weighted_average;`");
+                    .with_help("constant terms and functions of inputs are values, not membership functions: set `defuzzifier = weighted_average;` (or `weighted_sum`)");
                     self.diags.push(d);
                     ok = false;
                 }

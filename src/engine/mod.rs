@@ -292,6 +292,8 @@ pub struct Engine {
     trace: Option<Trace>,
     /// Flat plans (imported FLL/FCL engines): their own state and evaluation (`flat.rs`).
     flat: Option<Box<flat::FlatState>>,
+    /// Per variable: a Tsukamoto output (weighted, every term monotonic: `Plan::tsukamoto_output`).
+    tsukamoto: Vec<bool>,
 }
 
 fn needs_samples(d: Defuzzifier) -> bool {
@@ -388,6 +390,7 @@ impl Engine {
             force_sampled: false,
             trace: None,
             flat: plan.flat.as_ref().map(|f| Box::new(flat::FlatState::new(&plan, f))),
+            tsukamoto: (0..plan.variables.len() as u32).map(|v| plan.tsukamoto_output(v)).collect(),
             plan,
         }
     }
@@ -774,11 +777,24 @@ impl Engine {
             Target::Child { behavior } => &mut self.child_acc[behavior as usize],
         };
         let is_child = matches!(target, Target::Child { .. });
-        if spec.defuzzifier == Defuzzifier::WeightedAverage {
+        if spec.defuzzifier.is_weighted() {
+            let tsukamoto = self.tsukamoto[var as usize];
             for a in &self.active {
                 let t = &self.plan.terms[a.term as usize];
-                // A constant (Takagi-Sugeno) term's value; any other term's sampled centroid.
+                // A constant (Takagi-Sugeno) term's value, a Tsukamoto term's inverse at its
+                // activation; any other term's sampled centroid.
                 let centroid = match &t.shape {
+                    // (an infinite inverse, a sigmoid's at its height, is the universe's bound)
+                    _ if tsukamoto => {
+                        let z = t.shape.tsukamoto(a.degree.min(t.height), t.height);
+                        if z.is_finite() {
+                            z
+                        } else if z.is_nan() {
+                            continue;
+                        } else {
+                            z.clamp(v.min, v.max)
+                        }
+                    }
                     crate::membership::Shape::Constant { value } => *value,
                     crate::membership::Shape::Function { expr } if t.shape.is_takagi_sugeno() => {
                         let values = &self.values;
@@ -912,6 +928,13 @@ fn defuzzify(d: Defuzzifier, grid: Grid, acc: &Acc, default: f64) -> f64 {
         Defuzzifier::WeightedAverage => {
             if acc.w0 > 0.0 {
                 acc.w1 / acc.w0
+            } else {
+                default
+            }
+        }
+        Defuzzifier::WeightedSum => {
+            if acc.w0 > 0.0 {
+                acc.w1
             } else {
                 default
             }

@@ -306,12 +306,16 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: COGS (center of gravity of singletons) has no .fzb defuzzifier", o.var.name),
             );
         }
-        // A Takagi-Sugeno weighted average is .fzb's `weighted_average` over `constant` terms and
-        // functions of the inputs; the terms say what else cannot be written.
-        let takagi_sugeno = d.kind == FlatDefuzzifier::WeightedAverage(Weighted::TakagiSugeno)
+        // A Takagi-Sugeno weighted average or sum is .fzb's `weighted_average` or `weighted_sum`
+        // over `constant` terms and functions of the inputs, a Tsukamoto one the same over
+        // monotonic terms; the terms say what else cannot be written.
+        let takagi_sugeno = d.kind.weighted() == Some(Weighted::TakagiSugeno)
             && o.var.terms.iter().all(|t| {
                 matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. })
             });
+        let tsukamoto = d.kind.weighted() == Some(Weighted::Tsukamoto)
+            && !o.var.terms.is_empty()
+            && o.var.terms.iter().all(|t| t.shape.is_monotonic());
         if takagi_sugeno && !o.var.lock_range {
             warn(
                 &mut diags,
@@ -331,7 +335,7 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: .fzb universes are intervals, not the point {}", o.var.name, num(o.var.min)),
             );
         }
-        if let (Some(kind), false) = (d.kind.weighted(), takagi_sugeno) {
+        if let (Some(kind), false) = (d.kind.weighted(), takagi_sugeno || tsukamoto) {
             err(
                 &mut diags,
                 o.var.span,
@@ -423,9 +427,8 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
         let _ = writeln!(w, "    inputs {};", reads.join(", "));
         let _ = writeln!(w, "    outputs {};", outputs.join(", "));
         let defuzzifier = match first.defuzzifier.kind {
-            FlatDefuzzifier::Centroid | FlatDefuzzifier::Singletons | FlatDefuzzifier::WeightedSum(_) => {
-                "centroid"
-            }
+            FlatDefuzzifier::Centroid | FlatDefuzzifier::Singletons => "centroid",
+            FlatDefuzzifier::WeightedSum(_) => "weighted_sum",
             FlatDefuzzifier::WeightedAverage(_) => "weighted_average",
             FlatDefuzzifier::Bisector => {
                 warn(

@@ -153,14 +153,15 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
             FzbDefuzzifier::MeanOfMaximum => FlatDefuzzifier::MeanOfMaximum,
             FzbDefuzzifier::SmallestOfMaximum => FlatDefuzzifier::SmallestOfMaximum,
             FzbDefuzzifier::LargestOfMaximum => FlatDefuzzifier::LargestOfMaximum,
-            FzbDefuzzifier::WeightedAverage => {
+            d @ (FzbDefuzzifier::WeightedAverage | FzbDefuzzifier::WeightedSum) => {
                 diags.push(C::Inexpressible.error(
                     format!(
-                        "`{}`: fzb's weighted_average (of term centroids) has no FLL or FCL equivalent",
-                        v.name
+                        "`{}`: fzb's {} (DOA-weighted, clamped into the universe) has no FLL or FCL equivalent yet",
+                        v.name,
+                        d.keyword()
                     ),
                     v.span.unwrap_or(beh_span),
-                    "weighted_average",
+                    d.keyword(),
                 ));
                 FlatDefuzzifier::Centroid
             }

@@ -371,6 +371,18 @@ impl Plan {
         k.and_then(|k| flat.outputs.get(k)).is_some_and(|o| o.defuzzifier.weighted().is_some())
     }
 
+    /// Whether variable `var` of a hierarchy plan is a Tsukamoto output: defuzzified by
+    /// `weighted_average` or `weighted_sum`, with terms that are all monotonic, so each
+    /// activated term stands for its inverse at its activation (docs/language.md).
+    pub fn tsukamoto_output(&self, var: u32) -> bool {
+        let Some(v) = self.variables.get(var as usize) else { return false };
+        let weighted = v.output.as_ref().is_some_and(|o| o.defuzzifier.is_weighted());
+        // (`get`: a plan read from a file is asked before its indices are checked)
+        let end = (v.first_term as usize).saturating_add(v.term_count as usize);
+        let Some(terms) = self.terms.get(v.first_term as usize..end) else { return false };
+        self.flat.is_none() && weighted && !terms.is_empty() && terms.iter().all(|t| t.shape.is_monotonic())
+    }
+
     /// The format the plan's contents need: flat, with a `highest` ruleset, or the first.
     pub fn needed_format(&self) -> u32 {
         if let Some(flat) = &self.flat {
@@ -379,7 +391,12 @@ impl Plan {
             } else {
                 FLAT_FORMAT_VERSION
             }
-        } else if self.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. })) {
+        } else if self.terms.iter().any(|t| matches!(t.shape, Shape::Constant { .. }))
+            || self.variables.iter().enumerate().any(|(i, v)| {
+                v.output.as_ref().is_some_and(|o| o.defuzzifier == Defuzzifier::WeightedSum)
+                    || self.tsukamoto_output(i as u32)
+            })
+        {
             WEIGHTED_FORMAT_VERSION
         } else if self.rulesets.iter().any(|r| r.operators.activation == RuleActivation::Highest) {
             HIGHEST_FORMAT_VERSION

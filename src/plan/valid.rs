@@ -14,7 +14,6 @@ use super::{BehaviorKind, Plan, Purpose, Target, Term, Weighted};
 use crate::limits::{self, MAX_PLAN_SAMPLES};
 use crate::math::Leaf;
 use crate::membership::Shape;
-use crate::operators::Defuzzifier;
 
 /// A plan that passed [`Plan::validate`]: every index is in range and every number is one the
 /// engine can use. Read it through `Deref`; change it only by unwrapping and validating again.
@@ -123,7 +122,7 @@ pub(super) fn numbers(plan: &Plan) -> Result<(), String> {
             None => match &t.shape {
                 Shape::Constant { .. } | Shape::Function { .. } if t.shape.is_takagi_sugeno() => {
                     let spec = plan.variables[t.var as usize].output.as_ref();
-                    let weighted = spec.is_some_and(|o| o.defuzzifier == Defuzzifier::WeightedAverage);
+                    let weighted = spec.is_some_and(|o| o.defuzzifier.is_weighted());
                     weighted && hierarchy_sugeno_term(plan, &t.shape)
                 }
                 shape => shape_ok(shape) && fzb_rules_hold(shape) && !sugeno_only(shape),
