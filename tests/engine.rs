@@ -1,5 +1,8 @@
 //! Numerical tests of the engine against the seed's equations, computed independently here.
 
+mod common;
+use common::heater_with;
+
 use fzb::engine::{Engine, EvalError, Policy, State};
 use fzb::plan::Plan;
 
@@ -286,20 +289,6 @@ fn activation_highest_fires_only_the_strongest_rule() {
     let checked = fzb::check_source("bad.fzb", &bad);
     let d = checked.diagnostics.iter().find(|d| d.code.as_str() == "E0501").expect("E0501");
     assert!(d.help.as_deref().unwrap_or("").contains("all, highest"), "{:?}", d.help);
-}
-
-/// `examples/heater.fzb` with the heater's three terms `[off, low, high]` replaced and the
-/// hierarchy defuzzifying by `defuzzifier`.
-fn heater_with(terms: [&str; 3], defuzzifier: &str) -> String {
-    let path = format!("{}/examples/heater.fzb", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap();
-    text.replace("    off  = triangle(0, 0, 5);", &format!("    off  = {};", terms[0]))
-        .replace("    low  = triangle(0, 5, 10);", &format!("    low  = {};", terms[1]))
-        .replace("    high = triangle(5, 10, 10);", &format!("    high = {};", terms[2]))
-        .replace(
-            "    level full;\n}",
-            &format!("    level full;\n    operators {{ defuzzifier = {defuzzifier}; }}\n}}"),
-        )
 }
 
 /// A zero-order Takagi-Sugeno output in `.fzb`: `constant` terms under `weighted_average` are

@@ -3,6 +3,8 @@
 //! `fzb eval --fld` / `fzb convert` commands end to end, and never panicking on any input.
 //! Tests that use the shared reference engines skip when it is absent (see interop_conformance).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -612,6 +614,48 @@ fn round_trips_preserve_evaluation_on_built_in_engines() {
         1e-12,
         None,
     );
+}
+
+/// `.fzb` Takagi-Sugeno and Tsukamoto outputs export to FLL as fuzzylite's weighted
+/// defuzzifiers of that type and evaluate alike at every temperature (`weighted_average`: the
+/// primitive's DOA cancels); `weighted_sum` exports with a warning (fzb weighs it by the DOA), and
+/// a weighted mean of Mamdani centroids, fzb's own, is refused.
+#[test]
+fn weighted_outputs_export_to_fuzzylite_weighted_defuzzifiers() {
+    for (terms, fll_kind) in [
+        (["constant(0)", "constant(4)", "constant(9)"], "WeightedAverage TakagiSugeno"),
+        (["constant(0)", "constant(4)", "function(0.05 * temperature + 5)"], "WeightedAverage TakagiSugeno"),
+        (["ramp(5, 0)", "ramp(0, 10)", "ramp(5, 10)"], "WeightedAverage Tsukamoto"),
+    ] {
+        let source = common::heater_with(terms, "weighted_average");
+        let heater = fzb_plan(&source);
+        let checked = fzb::check_source("converted.fzb", &source);
+        let (engine, warnings) = interop::from_plan(&heater, &checked.sources).unwrap();
+        assert!(warnings.iter().all(|w| w.severity == Severity::Warning));
+        let (fll, _) = interop::to_fll(&engine);
+        assert!(fll.contains(fll_kind), "{fll}");
+        let rows = grid(&heater, 101);
+        let what = format!("{terms:?} → FLL");
+        assert_close(
+            &what,
+            &evaluate(heater, &rows),
+            &evaluate(plan("heater.fll", &fll), &rows),
+            1e-12,
+            None,
+        );
+    }
+    let sum = common::heater_with(["constant(0)", "constant(4)", "constant(9)"], "weighted_sum");
+    let checked = fzb::check_source("converted.fzb", &sum);
+    let (engine, warnings) = interop::from_plan(&fzb_plan(&sum), &checked.sources).unwrap();
+    assert!(warnings.iter().any(|w| w.message.contains("DOA of `heat`")), "{warnings:?}");
+    assert!(interop::to_fll(&engine).0.contains("WeightedSum TakagiSugeno"));
+    let mamdani = common::heater_with(
+        ["triangle(0, 0, 5)", "triangle(0, 5, 10)", "triangle(5, 10, 10)"],
+        "weighted_average",
+    );
+    let checked = fzb::check_source("converted.fzb", &mamdani);
+    let errors = interop::from_plan(&fzb_plan(&mamdani), &checked.sources).unwrap_err();
+    assert!(errors.iter().any(|e| e.message.contains("term centroids")), "{errors:?}");
 }
 
 #[test]

@@ -5,15 +5,18 @@
 //! semantics carry over exactly: inputs clamp (`lock-range: true`); `centroid` is fuzzylite's
 //! `Centroid`; `center_of_sums`, which samples both ends of the universe, becomes `Centroid`
 //! over the universe widened by half a sample each side (whose midpoints are exactly fzb's
-//! samples); the default is 0 clamped into the universe. What does not carry over is an error
-//! (several primitives, sensors, `weighted_average`) or a warning (a composite that can give
-//! the primitive no DOA, `bisector`'s definition, priority rulesets), at the source's spans.
+//! samples); the default is 0 clamped into the universe; `weighted_average` and `weighted_sum`
+//! of Takagi-Sugeno or Tsukamoto outputs are fuzzylite's `WeightedAverage`/`WeightedSum` of that
+//! type. What does not carry over is an error (several primitives, sensors, a weighted mean of
+//! Mamdani terms' centroids) or a warning (a composite that can give the primitive no DOA, the
+//! DOA a `weighted_sum` is weighed by, `bisector`'s definition, priority rulesets), at the
+//! source's spans.
 
 use super::codes::InteropCode as C;
 use super::ir::*;
 use crate::diagnostic::Diagnostic;
 use crate::operators::{Defuzzifier as FzbDefuzzifier, Hedge};
-use crate::plan::{Activation, BehaviorKind, Compat, FlatDefuzzifier, Op, Plan, Role, Target};
+use crate::plan::{Activation, BehaviorKind, Compat, FlatDefuzzifier, Op, Plan, Role, Target, Weighted};
 use crate::source::{FileId, SourceMap, Span};
 
 /// The span a plan location `file:line:column` points at (a zero-width span there).
@@ -130,11 +133,22 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
         }
     };
     let inputs: Vec<Variable> = plan.inputs.iter().map(|v| variable(*v, true)).collect();
+    // (A Takagi-Sugeno function reads inputs by plan variable; the engine numbers them in order.)
+    let renumbered = |mut shape: crate::membership::Shape| {
+        if let crate::membership::Shape::Function { expr } = &mut shape {
+            super::expr::renumber(expr, &mut |v| plan.inputs.iter().position(|x| *x == v).map(|i| i as u32));
+        }
+        shape
+    };
+
     let mut outputs = Vec::new();
     for t in &beh.targets {
         let Target::Output { var } = *t else { continue };
         let spec = plan.var(var).output.as_ref().expect("outputs have a spec");
         let mut v = variable(var, true);
+        for t in &mut v.terms {
+            t.shape = renumbered(t.shape.clone());
+        }
         let default = 0f64.clamp(v.min, v.max);
         let n = spec.grid.n;
         let kind = match spec.defuzzifier {
@@ -154,16 +168,44 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
             FzbDefuzzifier::SmallestOfMaximum => FlatDefuzzifier::SmallestOfMaximum,
             FzbDefuzzifier::LargestOfMaximum => FlatDefuzzifier::LargestOfMaximum,
             d @ (FzbDefuzzifier::WeightedAverage | FzbDefuzzifier::WeightedSum) => {
-                diags.push(C::Inexpressible.error(
-                    format!(
-                        "`{}`: fzb's {} (DOA-weighted, clamped into the universe) has no FLL or FCL equivalent yet",
-                        v.name,
-                        d.keyword()
-                    ),
-                    v.span.unwrap_or(beh_span),
-                    d.keyword(),
-                ));
-                FlatDefuzzifier::Centroid
+                // Takagi-Sugeno (values) and Tsukamoto (monotonic) outputs are fuzzylite's; a
+                // weighted mean of Mamdani terms' centroids is fzb's own.
+                let terms = plan.terms_of(var);
+                let kind = if plan.tsukamoto_output(var) {
+                    Some(Weighted::Tsukamoto)
+                } else if !terms.is_empty() && terms.iter().all(|t| t.shape.is_takagi_sugeno()) {
+                    Some(Weighted::TakagiSugeno)
+                } else {
+                    None
+                };
+                match kind {
+                    Some(kind) if d == FzbDefuzzifier::WeightedAverage => {
+                        FlatDefuzzifier::WeightedAverage(kind)
+                    }
+                    Some(kind) => {
+                        diags.push(C::Approximate.warning(
+                            format!(
+                                "`{}`: fzb weighs the sum by the DOA of `{}`; the exported engine sums as if it were 1",
+                                v.name, beh.name
+                            ),
+                            v.span.unwrap_or(beh_span),
+                            "weighted_sum",
+                        ));
+                        FlatDefuzzifier::WeightedSum(kind)
+                    }
+                    None => {
+                        diags.push(C::Inexpressible.error(
+                            format!(
+                                "`{}`: fzb's {} of term centroids has no FLL or FCL equivalent (fuzzylite's weigh values or invert monotonic terms)",
+                                v.name,
+                                d.keyword()
+                            ),
+                            v.span.unwrap_or(beh_span),
+                            d.keyword(),
+                        ));
+                        FlatDefuzzifier::Centroid
+                    }
+                }
             }
         };
         if spec.defuzzifier == FzbDefuzzifier::CenterOfSums {
