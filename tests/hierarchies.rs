@@ -161,3 +161,70 @@ fn learn_and_evolve_print_the_action_counts() {
     assert!(err.contains("table A.1: 1 hierarchy level (monolithic), 35 actions, 35 pruned"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `composite NAME { … }` of `file`, comments dropped and whitespace collapsed, and renamed to
+/// `as_name`: the text a reused copy must keep.
+fn composite_text(file: &str, name: &str, as_name: &str) -> String {
+    let text = std::fs::read_to_string(format!("{}/examples/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let start = text.find(&format!("composite {name} {{")).unwrap_or_else(|| panic!("{name} in {file}"));
+    let mut depth = 0;
+    let mut end = start;
+    for (i, c) in text[start..].char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    end = start + i + 1;
+                    break;
+                }
+            }
+            _ => {}
+        }
+    }
+    let block: String =
+        text[start..end].lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join(" ");
+    let words: Vec<&str> = block.split_whitespace().collect();
+    words.join(" ").replacen(&format!("composite {name} "), &format!("composite {as_name} "), 1)
+}
+
+/// The team tasks reuse the single-agent and FLOCKING composites as copies (a `.fzb` file
+/// declares what it runs); the copies must not drift from their sources unnoticed. Known,
+/// deliberate differences: the 3-D `ca_gs` copy adds the priority ruleset its parent reads, and
+/// the 2-D team files keep calibration v2's `flocking` Small level (calibration v3 rewrote
+/// `flocking.fzb`'s for the FLOCKING task alone; docs/simulator.md) — all their other text is the
+/// source's.
+#[test]
+fn reused_composites_are_their_sources_text() {
+    for (team, copy, source, name) in [
+        ("flocking_ca_gs.fzb", "ca_gs", "ca_gs.fzb", "ca_gs"),
+        ("flocking_ca_gs_ra.fzb", "ca_gs_ra", "ca_gs_ra.fzb", "ca_gs_ra"),
+        ("flocking_ca_gs_ra_3d.fzb", "ca_gs_ra", "ca_gs_ra_3d.fzb", "ca_gs_ra_3d"),
+        ("flocking_ca_3d.fzb", "flocking", "flocking_3d.fzb", "flocking_3d"),
+        ("flocking_ca_gs_3d.fzb", "flocking", "flocking_3d.fzb", "flocking_3d"),
+        ("flocking_ca_gs_ra_3d.fzb", "flocking", "flocking_3d.fzb", "flocking_3d"),
+    ] {
+        assert_eq!(composite_text(team, copy, copy), composite_text(source, name, copy), "{team}: `{copy}`");
+    }
+    // The 3-D ca_gs copy: the source's text with a priority ruleset before the levels.
+    let copy = composite_text("flocking_ca_gs_3d.fzb", "ca_gs", "ca_gs");
+    let source = composite_text("ca_gs_3d.fzb", "ca_gs_3d", "ca_gs");
+    let priority = copy.find(" priority {").expect("a priority ruleset");
+    let levels = copy[priority..].find(" level ").unwrap() + priority;
+    assert_eq!(format!("{}{}", &copy[..priority], &copy[levels..]), source);
+    // The 2-D flocking copies: one text in every team file, the source's but for level small.
+    let without_small = |t: &str| {
+        let at = t.find(" level small ").expect("a small level");
+        let end = t[at + 1..].find(" level ").map_or(t.len() - 1, |e| at + 1 + e);
+        format!("{}{}", &t[..at], &t[end..])
+    };
+    let copies: Vec<String> = ["flocking_ca.fzb", "flocking_ca_gs.fzb", "flocking_ca_gs_ra.fzb"]
+        .iter()
+        .map(|f| composite_text(f, "flocking", "flocking"))
+        .collect();
+    assert!(copies.iter().all(|c| *c == copies[0]), "the 2-D team files share one flocking");
+    assert_eq!(
+        without_small(&copies[0]),
+        without_small(&composite_text("flocking.fzb", "flocking", "flocking"))
+    );
+}
