@@ -125,31 +125,42 @@ fn codons(text: &str, size: u64) -> Result<Vec<u32>, String> {
 fn codons_fast(text: &str, size: u64) -> Option<Vec<u32>> {
     let text = text.trim();
     let text = text.strip_prefix('[').and_then(|t| t.strip_suffix(']')).unwrap_or(text);
-    let mut out = Vec::with_capacity(text.len() / 3 + 1);
-    // Per codon: its value so far and whether a digit was seen (and none after a space).
-    let (mut value, mut digits, mut closed) = (0u64, false, false);
-    for &b in text.as_bytes() {
-        match b {
-            b'0'..=b'9' if !closed => {
-                value = value * 10 + u64::from(b - b'0');
-                if value >= size {
-                    return None;
-                }
-                digits = true;
-            }
-            b' ' | b'\t' => closed = digits,
-            b',' if digits => {
-                out.push(value as u32);
-                (value, digits, closed) = (0, false, false);
-            }
-            _ => return None,
+    let bytes = text.as_bytes();
+    let n = bytes.len();
+    let mut out = Vec::with_capacity(n / 3 + 1);
+    let blank = |b: u8| b == b' ' || b == b'\t';
+    let mut i = 0;
+    // Per codon: blanks, digits (a tight loop: reading is most of `ge map --genomes`' work; at
+    // most 19 digits cannot overflow a u64, and the range is checked once), blanks, a comma.
+    loop {
+        while i < n && blank(bytes[i]) {
+            i += 1;
         }
+        let (first, mut value) = (i, 0u64);
+        while i < n {
+            let d = bytes[i].wrapping_sub(b'0');
+            if d >= 10 {
+                break;
+            }
+            value = value.wrapping_mul(10).wrapping_add(u64::from(d));
+            i += 1;
+        }
+        let digits = i - first;
+        if digits == 0 || digits > 19 || value >= size {
+            return None;
+        }
+        out.push(value as u32);
+        while i < n && blank(bytes[i]) {
+            i += 1;
+        }
+        if i == n {
+            return Some(out);
+        }
+        if bytes[i] != b',' {
+            return None;
+        }
+        i += 1;
     }
-    if !digits {
-        return None;
-    }
-    out.push(value as u32);
-    Some(out)
 }
 
 /// Every genome to map, in order (a bad line is an error naming it).
@@ -255,6 +266,15 @@ mod tests {
             "[]",
             "100000",
             "4294967296",
+            "00012,7",
+            "1 ,2",
+            "1, 2 3",
+            "\t4\t,5",
+            "99999,100000",
+            "9999999999999999999",
+            "12345678901234567890123",
+            "1,2,",
+            ",1",
         ] {
             let plain = codons(text, 100_000).ok();
             let fast = codons_fast(text, 100_000);
