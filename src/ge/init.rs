@@ -39,7 +39,7 @@ pub enum Method {
 
 /// The depth facts of a compiled grammar that tree initialisation needs.
 #[derive(Clone, Debug)]
-pub struct Shape {
+pub struct Depths {
     /// Minimum depth of each rule ([`UNFINISHED`] when it cannot finish).
     pub min_depth: Vec<usize>,
     /// Per rule, per choice: the depth the choice needs.
@@ -54,29 +54,23 @@ fn nonterminals(symbols: &[CSymbol]) -> impl Iterator<Item = usize> + '_ {
     symbols.iter().filter_map(|s| if let CSymbol::NT(r) = s { Some(*r) } else { None })
 }
 
-/// The first slot of choice `k` of `rule` in `codon mod total` (weighted choices laid out in order).
-fn first_slot(rule: &crate::bnf::CRule, k: usize) -> u64 {
+/// The slots `start..end` of choice `k` of `rule` in `codon mod total` (weighted choices laid
+/// out in order, as [`crate::bnf::CRule::select`] reads them).
+fn slots(rule: &crate::bnf::CRule, k: usize) -> (u64, u64) {
     if rule.cumulative.is_empty() {
-        k as u64
-    } else if k == 0 {
-        0
+        (k as u64, k as u64 + 1)
     } else {
-        rule.cumulative[k - 1]
+        (if k == 0 { 0 } else { rule.cumulative[k - 1] }, rule.cumulative[k])
     }
 }
 
-fn slots(rule: &crate::bnf::CRule, k: usize) -> (u64, u64) {
-    let end = if rule.cumulative.is_empty() { k as u64 + 1 } else { rule.cumulative[k] };
-    (first_slot(rule, k), end)
-}
-
-impl Shape {
-    pub fn of(grammar: &Compiled) -> Shape {
+impl Depths {
+    pub fn of(grammar: &Compiled) -> Depths {
         let n = grammar.rules.len();
         let encodable: Vec<Vec<bool>> = grammar
             .rules
             .iter()
-            .map(|r| (0..r.choices.len()).map(|k| first_slot(r, k) <= u64::from(u8::MAX)).collect())
+            .map(|r| (0..r.choices.len()).map(|k| slots(r, k).0 <= u64::from(u8::MAX)).collect())
             .collect();
         // Minimum depths: a fixpoint from "nothing finishes".
         let mut min_depth = vec![UNFINISHED; n];
@@ -126,7 +120,7 @@ impl Shape {
             .enumerate()
             .map(|(i, r)| r.choices.iter().map(|c| nonterminals(c).any(|j| j == i || reach[j][i])).collect())
             .collect();
-        Shape { min_depth, choice_depth, recursive, encodable }
+        Depths { min_depth, choice_depth, recursive, encodable }
     }
 
     /// The choices of rule `r` that can finish within `depth`, by `method` (full and the first
@@ -185,17 +179,24 @@ fn pick<R: Rng>(rng: &mut R, grammar: &Compiled, r: usize, available: &[usize]) 
 }
 
 /// Grows a tree top-down, left to right (grow or full).
-fn grow<R: Rng>(rng: &mut R, grammar: &Compiled, shape: &Shape, r: usize, depth: usize, full: bool) -> Node {
-    let available = shape.available(r, depth, full);
+fn grow<R: Rng>(
+    rng: &mut R,
+    grammar: &Compiled,
+    limits: &Depths,
+    r: usize,
+    depth: usize,
+    full: bool,
+) -> Node {
+    let available = limits.available(r, depth, full);
     let choice = pick(rng, grammar, r, &available);
     let children = nonterminals(&grammar.rules[r].choices[choice])
-        .map(|j| grow(rng, grammar, shape, j, depth - 1, full))
+        .map(|j| grow(rng, grammar, limits, j, depth - 1, full))
         .collect();
     Node { rule: r, choice, children }
 }
 
 /// Position-independent grow: open nodes expanded in random order.
-fn pi_grow<R: Rng>(rng: &mut R, grammar: &Compiled, shape: &Shape, start: usize, max_depth: usize) -> Node {
+fn pi_grow<R: Rng>(rng: &mut R, grammar: &Compiled, limits: &Depths, start: usize, max_depth: usize) -> Node {
     // Nodes live in an arena while the tree grows: (rule, depth of the node, choice, children).
     struct Open {
         rule: usize,
@@ -211,13 +212,10 @@ fn pi_grow<R: Rng>(rng: &mut R, grammar: &Compiled, shape: &Shape, start: usize,
         let id = queue.remove(at);
         let (r, level) = (arena[id].rule, arena[id].level);
         let left = max_depth + 1 - level;
-        let available = shape.available(r, left, !reached);
+        let available = limits.available(r, left, !reached);
         let choice = pick(rng, grammar, r, &available);
         arena[id].choice = choice;
         let kids: Vec<usize> = nonterminals(&grammar.rules[r].choices[choice]).collect();
-        if kids.is_empty() && level >= max_depth {
-            reached = true;
-        }
         for (i, j) in kids.into_iter().enumerate() {
             let child = arena.len();
             arena.push(Open { rule: j, level: level + 1, choice: 0, children: Vec::new() });
@@ -263,15 +261,15 @@ fn genome_of<R: Rng>(rng: &mut R, grammar: &Compiled, options: MapOptions, tree:
 pub fn genome<R: Rng>(
     rng: &mut R,
     grammar: &Compiled,
-    shape: &Shape,
+    limits: &Depths,
     options: MapOptions,
     method: Method,
     depth: usize,
 ) -> Vec<u8> {
     let tree = match method {
-        Method::Grow => grow(rng, grammar, shape, 0, depth, false),
-        Method::Full => grow(rng, grammar, shape, 0, depth, true),
-        Method::PiGrow => pi_grow(rng, grammar, shape, 0, depth),
+        Method::Grow => grow(rng, grammar, limits, 0, depth, false),
+        Method::Full => grow(rng, grammar, limits, 0, depth, true),
+        Method::PiGrow => pi_grow(rng, grammar, limits, 0, depth),
     };
     let mut g = Vec::new();
     genome_of(rng, grammar, options, &tree, &mut g);
@@ -285,8 +283,8 @@ pub fn genome<R: Rng>(
 }
 
 /// The depths a ramp to `max_depth` runs over, or why there are none.
-pub fn ramp(shape: &Shape, max_depth: usize) -> Result<std::ops::RangeInclusive<usize>, String> {
-    let least = shape.min_depth.first().copied().unwrap_or(UNFINISHED);
+pub fn ramp(limits: &Depths, max_depth: usize) -> Result<std::ops::RangeInclusive<usize>, String> {
+    let least = limits.min_depth.first().copied().unwrap_or(UNFINISHED);
     if least == UNFINISHED {
         return Err("the grammar's start rule never finishes: no derivation tree can be grown".into());
     }
@@ -308,8 +306,8 @@ pub fn population<R: Rng>(
     max_depth: usize,
     half_and_half: bool,
 ) -> Result<Vec<Vec<u8>>, String> {
-    let shape = Shape::of(grammar);
-    let mut depths: Vec<usize> = ramp(&shape, max_depth)?.collect();
+    let limits = Depths::of(grammar);
+    let mut depths: Vec<usize> = ramp(&limits, max_depth)?.collect();
     let methods: &[Method] = if half_and_half { &[Method::Grow, Method::Full] } else { &[Method::PiGrow] };
     let slots = size.div_ceil(methods.len());
     depths.truncate(slots.max(1));
@@ -322,7 +320,7 @@ pub fn population<R: Rng>(
     for d in plan {
         for &m in methods {
             if out.len() < size {
-                out.push(genome(rng, grammar, &shape, options, m, d));
+                out.push(genome(rng, grammar, &limits, options, m, d));
             }
         }
     }
@@ -350,7 +348,7 @@ mod tests {
     #[test]
     fn shapes_follow_the_grammar() {
         let g = compiled(EXPR);
-        let s = Shape::of(&g);
+        let s = Depths::of(&g);
         assert_eq!(s.min_depth, vec![2, 1]);
         assert_eq!(s.choice_depth[0], vec![3, 3, 2]);
         assert_eq!(s.recursive[0], vec![true, true, false]);
@@ -360,7 +358,7 @@ mod tests {
     #[test]
     fn trees_keep_their_depth_and_full_trees_fill_it() {
         let g = compiled(EXPR);
-        let s = Shape::of(&g);
+        let s = Depths::of(&g);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for d in 2..=7 {
             for _ in 0..50 {
@@ -375,7 +373,7 @@ mod tests {
     #[test]
     fn genomes_map_to_their_trees() {
         let g = compiled(EXPR);
-        let s = Shape::of(&g);
+        let s = Depths::of(&g);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for unit in [true, false] {
             let options = MapOptions { max_wraps: 0, unit_rules_consume: unit, ..MapOptions::default() };
@@ -413,7 +411,7 @@ mod tests {
         let mut wide = String::from("<s> ::= <t> | <t> <s>\n<t> ::= ");
         wide.push_str(&(0..300).map(|i| format!("\"t{i}\"")).collect::<Vec<_>>().join(" | "));
         let g = compiled(&(wide + "\n"));
-        let s = Shape::of(&g);
+        let s = Depths::of(&g);
         assert!(s.encodable[1][255] && !s.encodable[1][256]);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..200 {

@@ -309,13 +309,8 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
         // A Takagi-Sugeno weighted average or sum is .fzb's `weighted_average` or `weighted_sum`
         // over `constant` terms and functions of the inputs, a Tsukamoto one the same over
         // monotonic terms; the terms say what else cannot be written.
-        let takagi_sugeno = d.kind.weighted() == Some(Weighted::TakagiSugeno)
-            && o.var.terms.iter().all(|t| {
-                matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. })
-            });
-        let tsukamoto = d.kind.weighted() == Some(Weighted::Tsukamoto)
-            && !o.var.terms.is_empty()
-            && o.var.terms.iter().all(|t| t.shape.is_monotonic());
+        let expressible = d.kind.weighted().filter(|k| super::ir::automatic(&o.var.terms) == Some(*k));
+        let takagi_sugeno = expressible == Some(Weighted::TakagiSugeno);
         if takagi_sugeno && !o.var.lock_range {
             warn(
                 &mut diags,
@@ -335,7 +330,7 @@ pub(super) fn write(e: &Engine, _sources: &SourceMap, source_name: &str) -> (Str
                 format!("`{}`: .fzb universes are intervals, not the point {}", o.var.name, num(o.var.min)),
             );
         }
-        if let (Some(kind), false) = (d.kind.weighted(), takagi_sugeno || tsukamoto) {
+        if let (Some(kind), None) = (d.kind.weighted(), expressible) {
             err(
                 &mut diags,
                 o.var.span,

@@ -134,11 +134,10 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
     };
     let inputs: Vec<Variable> = plan.inputs.iter().map(|v| variable(*v, true)).collect();
     // (A Takagi-Sugeno function reads inputs by plan variable; the engine numbers them in order.)
-    let renumbered = |mut shape: crate::membership::Shape| {
-        if let crate::membership::Shape::Function { expr } = &mut shape {
+    let renumber = |shape: &mut crate::membership::Shape| {
+        if let crate::membership::Shape::Function { expr } = shape {
             super::expr::renumber(expr, &mut |v| plan.inputs.iter().position(|x| *x == v).map(|i| i as u32));
         }
-        shape
     };
 
     let mut outputs = Vec::new();
@@ -147,7 +146,7 @@ pub fn from_plan(plan: &Plan, sources: &SourceMap) -> Result<(Engine, Vec<Diagno
         let spec = plan.var(var).output.as_ref().expect("outputs have a spec");
         let mut v = variable(var, true);
         for t in &mut v.terms {
-            t.shape = renumbered(t.shape.clone());
+            renumber(&mut t.shape);
         }
         let default = 0f64.clamp(v.min, v.max);
         let n = spec.grid.n;
