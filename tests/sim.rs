@@ -320,21 +320,40 @@ fn ca_gs_interceptors_cross_the_way_to_the_goal() {
     }
 }
 
-/// Calibration v2 (docs/simulator.md): on the committed CA-GS 2-D environments the hand-written
-/// hierarchy beats every constant root DOA assignment by at least 10 reward points.
-#[test]
-fn ca_gs_2d_rewards_the_state_dependent_hierarchy() {
-    let task = Task::parse("ca-gs-2d").unwrap();
-    let dir = format!("{}/data/envs/ca-gs-2d", env!("CARGO_MANIFEST_DIR"));
+/// Calibrations v2 and v4 (docs/simulator.md): on the committed CA-GS and CA-GS-RA environments,
+/// 2-D and 3-D, the hand-written hierarchy beats every constant root DOA assignment by at least
+/// 10 reward points (issue 15, item 3), and standing still scores far below it.
+fn assert_hand_written_beats_constants(file: &str, task: &str) {
+    let dir = format!("{}/data/envs/{task}", env!("CARGO_MANIFEST_DIR"));
     let envs: Vec<Environment> = (0..40)
         .map(|i| {
-            Environment::from_json(&std::fs::read_to_string(format!("{dir}/ca-gs-2d-{i:02}.json")).unwrap())
+            Environment::from_json(&std::fs::read_to_string(format!("{dir}/{task}-{i:02}.json")).unwrap())
                 .unwrap()
         })
         .collect();
-    let b = sim::baseline::baselines(&example("ca_gs"), task, &envs, 1).unwrap();
+    let b = sim::baseline::baselines(&example(file), Task::parse(task).unwrap(), &envs, 1).unwrap();
     let own = b.row("hand-written").unwrap().mean;
     let best = b.row("best constant").unwrap().mean;
-    assert!(own >= best + 10.0, "hand-written {own} vs best constant {best}");
-    assert!(b.row("standing still").unwrap().mean < own - 100.0);
+    assert!(own >= best + 10.0, "{task}: hand-written {own} vs best constant {best}");
+    assert!(b.row("standing still").unwrap().mean < own - 100.0, "{task}");
+}
+
+#[test]
+fn ca_gs_2d_rewards_the_state_dependent_hierarchy() {
+    assert_hand_written_beats_constants("ca_gs", "ca-gs-2d");
+}
+
+#[test]
+fn ca_gs_3d_rewards_the_state_dependent_hierarchy() {
+    assert_hand_written_beats_constants("ca_gs_3d", "ca-gs-3d");
+}
+
+#[test]
+fn ca_gs_ra_2d_rewards_the_state_dependent_hierarchy() {
+    assert_hand_written_beats_constants("ca_gs_ra", "ca-gs-ra-2d");
+}
+
+#[test]
+fn ca_gs_ra_3d_rewards_the_state_dependent_hierarchy() {
+    assert_hand_written_beats_constants("ca_gs_ra_3d", "ca-gs-ra-3d");
 }

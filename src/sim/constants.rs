@@ -84,6 +84,9 @@ pub const CHASER_RADIUS: f64 = 5.0;
 /// reach it when an agent would that accelerates for `INTERCEPT_LEAD` steps, then cruises at
 /// full speed. Without them the obstacles stand still and collision avoidance is rarely needed.
 pub const INTERCEPTORS: usize = 2;
+/// Calibration v4: CA-GS-RA 3-D gets one more, so that a constant root policy is 10 points
+/// below the hand-written hierarchy (with two, both reach the goal in 39–40 of 40).
+pub const INTERCEPTORS_CA_GS_RA_3D: usize = 3;
 pub const INTERCEPTOR_SPEED: (f64, f64) = (0.2, 0.4);
 pub const INTERCEPT_FRACTION: (f64, f64) = (0.2, 0.8);
 pub const INTERCEPT_LEAD: f64 = 12.0;

@@ -6,8 +6,8 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use super::constants::{
-    CA_SURVIVAL_REWARD, FLOCKING_SURVIVAL_REWARD, INTERCEPTOR_SPEED, INTERCEPTORS, MIN_AGENT_SPEED,
-    TEAM_INTERCEPTORS, TEAM_MAX_INITIAL_SPEED,
+    CA_SURVIVAL_REWARD, FLOCKING_SURVIVAL_REWARD, INTERCEPTOR_SPEED, INTERCEPTORS, INTERCEPTORS_CA_GS_RA_3D,
+    MIN_AGENT_SPEED, TEAM_INTERCEPTORS, TEAM_MAX_INITIAL_SPEED,
 };
 
 /// 2-D or 3-D world.
@@ -376,6 +376,7 @@ fn params(kind: TaskKind, dim: Dim) -> Params {
             hazard_radius: 40.0,
             min_hazard_agent: 4.0,
             min_hazard_separation: 4.0,
+            interceptors: dim.pick(INTERCEPTORS, INTERCEPTORS_CA_GS_RA_3D),
             ..ca_gs(dim)
         },
         // Table B.6; appendix B has no tables for the three flocking primitives: they use B.6.
