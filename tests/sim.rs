@@ -32,6 +32,18 @@ fn example(name: &str) -> Plan {
     fzb::plan::compile_named(checked.model.as_ref().unwrap(), &checked.sources, None).unwrap()
 }
 
+/// Environments `indices` of `task`'s committed set (`data/envs`).
+fn committed_envs(task: &str, indices: impl IntoIterator<Item = usize>) -> Vec<Environment> {
+    let dir = format!("{}/data/envs/{task}", env!("CARGO_MANIFEST_DIR"));
+    indices
+        .into_iter()
+        .map(|i| {
+            Environment::from_json(&std::fs::read_to_string(format!("{dir}/{task}-{i:02}.json")).unwrap())
+                .unwrap()
+        })
+        .collect()
+}
+
 fn lone_agent(speed: f64) -> Environment {
     Environment {
         format: fzb::sim::env::ENV_FORMAT,
@@ -242,14 +254,7 @@ fn an_unknown_input_is_reported() {
 #[test]
 fn baselines_score_the_hierarchy_itself_and_every_constant_root_assignment() {
     let task = Task::parse("ca-gs-2d").unwrap();
-    let dir = format!("{}/data/envs/ca-gs-2d", env!("CARGO_MANIFEST_DIR"));
-    let envs: Vec<Environment> = sim::fold_indices(0, sim::Subset::Test)
-        .into_iter()
-        .map(|i| {
-            Environment::from_json(&std::fs::read_to_string(format!("{dir}/ca-gs-2d-{i:02}.json")).unwrap())
-                .unwrap()
-        })
-        .collect();
+    let envs = committed_envs("ca-gs-2d", sim::fold_indices(0, sim::Subset::Test));
     let p = example("ca_gs");
     let b = sim::baseline::baselines(&p, task, &envs, 1).unwrap();
     let names: Vec<&str> = b.rows.iter().map(|r| r.name.as_str()).collect();
@@ -324,13 +329,7 @@ fn ca_gs_interceptors_cross_the_way_to_the_goal() {
 /// 2-D and 3-D, the hand-written hierarchy beats every constant root DOA assignment by at least
 /// 10 reward points (issue 15, item 3), and standing still scores far below it.
 fn assert_hand_written_beats_constants(file: &str, task: &str) {
-    let dir = format!("{}/data/envs/{task}", env!("CARGO_MANIFEST_DIR"));
-    let envs: Vec<Environment> = (0..40)
-        .map(|i| {
-            Environment::from_json(&std::fs::read_to_string(format!("{dir}/{task}-{i:02}.json")).unwrap())
-                .unwrap()
-        })
-        .collect();
+    let envs = committed_envs(task, 0..40);
     let b = sim::baseline::baselines(&example(file), Task::parse(task).unwrap(), &envs, 1).unwrap();
     let own = b.row("hand-written").unwrap().mean;
     let best = b.row("best constant").unwrap().mean;
