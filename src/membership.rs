@@ -351,8 +351,39 @@ fn truth(b: bool) -> f64 {
     if b { 1.0 } else { 0.0 }
 }
 
+/// The trapezoid `[a, b, c, d]` at finite `x` (infinite corners allowed): the one formula of
+/// [`Shape::eval`]'s trapezoid, and of every shape [`Shape::as_trapezoid`] rewrites.
+#[inline]
+pub fn trapezoid([a, b, c, d]: [f64; 4], x: f64) -> f64 {
+    if x < a || x > d {
+        0.0
+    } else if b <= x && x <= c {
+        1.0
+    } else if x < b {
+        (x - a) / (b - a)
+    } else {
+        (d - x) / (d - c)
+    }
+}
+
 impl Shape {
+    /// The shape as corners of [`trapezoid`] giving the same bits as [`Shape::eval`] at every
+    /// finite `x`, if it is one: trapezoids, triangles (`[a, b, b, c]`), left shoulders
+    /// (`[-∞, -∞, a, b]`) and right shoulders with `a < b` (`[a, b, ∞, ∞]`; at `a == b` the
+    /// shoulder is 0 at `a`, the trapezoid 1). The engine fuzzifies these without dispatch.
+    pub fn as_trapezoid(&self) -> Option<[f64; 4]> {
+        const INF: f64 = f64::INFINITY;
+        match *self {
+            Shape::Trapezoid { a, b, c, d } => Some([a, b, c, d]),
+            Shape::Triangle { a, b, c } => Some([a, b, b, c]),
+            Shape::LeftShoulder { a, b } => Some([-INF, -INF, a, b]),
+            Shape::RightShoulder { a, b } if a < b => Some([a, b, INF, INF]),
+            _ => None,
+        }
+    }
+
     /// The membership of `x` (height not applied). `x` is finite.
+    #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         match *self {
             Shape::Triangle { a, b, c } => {
@@ -366,17 +397,7 @@ impl Shape {
                     (c - x) / (c - b)
                 }
             }
-            Shape::Trapezoid { a, b, c, d } => {
-                if x < a || x > d {
-                    0.0
-                } else if b <= x && x <= c {
-                    1.0
-                } else if x < b {
-                    (x - a) / (b - a)
-                } else {
-                    (d - x) / (d - c)
-                }
-            }
+            Shape::Trapezoid { a, b, c, d } => trapezoid([a, b, c, d], x),
             Shape::LeftShoulder { a, b } => {
                 if x <= a {
                     1.0
@@ -607,6 +628,33 @@ fn clip(raw: &[(f64, f64)], shape: &Shape, min: f64, max: f64) -> Vec<(f64, f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shapes_rewritten_as_trapezoids_give_the_same_bits() {
+        let shapes = [
+            Shape::Triangle { a: -1.0, b: 0.25, c: 2.0 },
+            Shape::Triangle { a: 0.0, b: 0.0, c: 1.0 },
+            Shape::Triangle { a: 0.0, b: 1.0, c: 1.0 },
+            Shape::Trapezoid { a: -0.5, b: 0.0, c: 0.5, d: 3.0 },
+            Shape::LeftShoulder { a: -2.25, b: -1.5 },
+            Shape::LeftShoulder { a: 0.5, b: 0.5 },
+            Shape::RightShoulder { a: 0.75, b: 1.0 },
+            Shape::RightShoulder { a: 0.5, b: 0.5 },
+        ];
+        for shape in shapes {
+            let Some(corners) = shape.as_trapezoid() else {
+                assert!(matches!(shape, Shape::RightShoulder { a, b } if a == b), "{shape:?}");
+                continue;
+            };
+            let mut xs: Vec<f64> = corners.iter().copied().filter(|c| c.is_finite()).collect();
+            xs.extend((0..=4000).map(|k| -4.0 + k as f64 * 0.002));
+            xs.extend(xs.clone().iter().flat_map(|&x| [x.next_down(), x.next_up()]));
+            for x in xs {
+                let (want, got) = (shape.eval(x), trapezoid(corners, x));
+                assert_eq!(want.to_bits(), got.to_bits(), "{shape:?} at {x}: {want} vs {got}");
+            }
+        }
+    }
 
     #[test]
     fn the_shape_registry_round_trips_and_its_names_are_unique() {

@@ -380,7 +380,8 @@ impl Engine {
             Fast::One(t) => mu[t as usize],
             Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
             Fast::Or2(a, b) => ops.disjunction.apply(mu[a as usize], mu[b as usize]),
-            Fast::Program => eval_program(
+            // (`fast_form` gives flat plans no `Cnf`: their programs run on the stack machine)
+            Fast::Cnf(..) | Fast::Program => eval_program(
                 &self.plan.rulesets[r].rules[k].program,
                 mu,
                 &mut self.stack,

@@ -103,6 +103,9 @@ enum Fast {
     One(u32),
     And2(u32, u32),
     Or2(u32, u32),
+    /// A left-deep conjunction of left-deep disjunctions of terms (`(a or b) and c and …`),
+    /// as `FastRuleset::cnf[start..end]`: per clause its length, then its terms.
+    Cnf(u32, u32),
     /// Any other program: run `plan.rulesets[r].rules[k].program`.
     Program,
 }
@@ -118,11 +121,11 @@ struct FastRule {
     cells: Vec<(u32, u32, u32)>,
     /// The guard term of the rule's group ([`FastRuleset::groups`]), if any.
     group: Option<u32>,
-    /// Zero clauses: `(word, mask)` of the bitset of non-zero memberships; when every
+    /// Zero clauses: sets of terms, as ranges of [`FastRuleset::clause_terms`]; when every
     /// membership lies in `[0, 1]` and a clause's terms are all zero, the activation is exactly
     /// zero (any t-norm with a zero is zero, any s-norm of zeros is zero, `very`, `somewhat`,
     /// `extremely` and `seldom` keep zero), so the rule is not evaluated.
-    clauses: Vec<(u32, u64)>,
+    clauses: Vec<(u32, u32)>,
 }
 
 /// A ruleset's rules, grouped by a guard term: a term whose zero membership makes the rule's
@@ -137,14 +140,87 @@ struct FastRuleset {
     /// The order rules fire in: each group's rules, groups in order, then `always` (the order
     /// of contributions to sums, kept so results do not move by an ulp).
     order: Vec<u32>,
+    /// The rules again, in `order`, packed for [`Engine::fire_plain`]; empty when some rule
+    /// has a consequent hedge (those take the general loop).
+    plain: Vec<PlainRule>,
+    /// Activation cells of the plain rules' consequents (`PlainRule::cells` ranges over it).
+    plain_cells: Vec<u32>,
+    /// The terms of every rule's zero clauses (`FastRule::clauses` ranges over it).
+    clause_terms: Vec<u32>,
+    /// The clauses of every `Fast::Cnf` antecedent.
+    cnf: Vec<u32>,
 }
 
 impl FastRuleset {
-    fn new(rs: &crate::plan::Ruleset, plan: &Plan, width: usize) -> FastRuleset {
+    /// The antecedent's degree of rule `k` (before the rule's weight), as the stack machine
+    /// computes it: the same operations in the same order.
+    fn degree(&self, rs: &crate::plan::Ruleset, k: usize, mu: &[f64], stack: &mut [f64]) -> f64 {
+        let ops = rs.operators;
+        match self.rules[k].fast {
+            Fast::One(t) => mu[t as usize],
+            Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
+            Fast::Or2(a, b) => ops.disjunction.apply(mu[a as usize], mu[b as usize]),
+            Fast::Cnf(start, end) => {
+                let code = &self.cnf[start as usize..end as usize];
+                let mut total = f64::NAN;
+                let mut i = 0;
+                while i < code.len() {
+                    let n = code[i] as usize;
+                    let terms = &code[i + 1..i + 1 + n];
+                    let clause = terms[1..]
+                        .iter()
+                        .fold(mu[terms[0] as usize], |c, &t| ops.disjunction.apply(c, mu[t as usize]));
+                    total = if i == 0 { clause } else { ops.conjunction.apply(total, clause) };
+                    i += 1 + n;
+                }
+                total
+            }
+            Fast::Program => eval_program(&rs.rules[k].program, mu, stack, ops.conjunction, ops.disjunction),
+        }
+    }
+
+    /// Some zero clause of rule `k` has only zero memberships (memberships in `[0, 1]`).
+    fn provably_zero(&self, k: usize, mu: &[f64]) -> bool {
+        self.rules[k].clauses.iter().any(|&(start, end)| {
+            self.clause_terms[start as usize..end as usize].iter().all(|&t| mu[t as usize] == 0.0)
+        })
+    }
+}
+
+/// A rule without consequent hedges, packed for the loop most evaluations run
+/// ([`Engine::fire_plain`]): no trace, every rule fires, shareable aggregation.
+#[derive(Clone, Copy, Debug)]
+struct PlainRule {
+    fast: Fast,
+    /// The group guard term, or `u32::MAX`.
+    guard: u32,
+    weight: f64,
+    /// The rule's index in its ruleset (for `Fast::Program` and its zero clauses).
+    rule: u32,
+    /// `plain_cells[cells.0..cells.1]`.
+    cells: (u32, u32),
+}
+
+impl FastRuleset {
+    /// The engine form of `rs`; without `shortcuts`, no zero clauses, clause forms or packed
+    /// rules (the reference the shortcuts are tested against).
+    fn new(rs: &crate::plan::Ruleset, plan: &Plan, width: usize, shortcuts: bool) -> FastRuleset {
         let mut out = FastRuleset::default();
         for (k, r) in rs.rules.iter().enumerate() {
+            let fast = match fast_form(&r.program) {
+                Fast::Program if !shortcuts => Fast::Program,
+                Fast::Program => match cnf_form(&r.program) {
+                    Some(code) => {
+                        let start = out.cnf.len() as u32;
+                        out.cnf.extend(code);
+                        Fast::Cnf(start, out.cnf.len() as u32)
+                    }
+                    None => Fast::Program,
+                },
+                fast => fast,
+            };
             let rule = FastRule {
-                fast: fast_form(&r.program),
+                fast,
                 weight: r.weight,
                 hedged: r.consequents.iter().any(|c| !c.hedges.is_empty()),
                 cells: r
@@ -159,8 +235,12 @@ impl FastRuleset {
                 clauses: Vec::new(),
             };
             let mut rule = rule;
-            if !rule.hedged {
-                rule.clauses = zero_clauses(&r.program);
+            if !rule.hedged && shortcuts {
+                for clause in zero_clauses(&r.program) {
+                    let start = out.clause_terms.len() as u32;
+                    out.clause_terms.extend(clause);
+                    rule.clauses.push((start, out.clause_terms.len() as u32));
+                }
             }
             let guard = match rule.fast {
                 _ if rule.hedged => None,
@@ -183,14 +263,27 @@ impl FastRuleset {
             .flat_map(|(_, ks)| ks.iter().copied())
             .chain(out.always.iter().copied())
             .collect();
+        if shortcuts && out.rules.iter().all(|r| !r.hedged) {
+            for &k in &out.order {
+                let rule = &out.rules[k as usize];
+                let start = out.plain_cells.len() as u32;
+                out.plain_cells.extend(rule.cells.iter().map(|c| c.0));
+                out.plain.push(PlainRule {
+                    fast: rule.fast,
+                    guard: rule.group.unwrap_or(u32::MAX),
+                    weight: rule.weight,
+                    rule: k,
+                    cells: (start, out.plain_cells.len() as u32),
+                });
+            }
+        }
         out
     }
 }
 
 /// The zero clauses of a postfix antecedent (see [`FastRule::clauses`]): sets of terms such
-/// that the antecedent is zero when all terms of one set are zero, as single-word bit masks
-/// (a set spanning two words is left out: fewer clauses only skip fewer rules), at most 4.
-fn zero_clauses(program: &[Op]) -> Vec<(u32, u64)> {
+/// that the antecedent is zero when all terms of one set are zero, at most 4, fewest terms first.
+fn zero_clauses(program: &[Op]) -> Vec<Vec<u32>> {
     const MOST: usize = 8;
     let mut stack: Vec<Vec<Vec<u32>>> = Vec::new();
     for op in program {
@@ -216,23 +309,50 @@ fn zero_clauses(program: &[Op]) -> Vec<(u32, u64)> {
             }
         }
     }
-    let mut masks: Vec<(u32, u64)> = stack
+    let mut clauses: Vec<Vec<u32>> = stack
         .pop()
         .unwrap_or_default()
         .into_iter()
-        .filter_map(|clause| {
-            let word = clause.first()? / 64;
-            clause
-                .iter()
-                .all(|t| t / 64 == word)
-                .then(|| (word, clause.iter().fold(0u64, |m, t| m | 1 << (t % 64))))
+        .filter(|c| !c.is_empty())
+        .map(|mut c| {
+            c.sort_unstable();
+            c.dedup();
+            c
         })
         .collect();
     // Fewest terms first: the clause most likely to be all zero.
-    masks.sort_by_key(|(w, m)| (m.count_ones(), *w, *m));
-    masks.dedup();
-    masks.truncate(4);
-    masks
+    clauses.sort_by(|a, b| (a.len(), a).cmp(&(b.len(), b)));
+    clauses.dedup();
+    clauses.truncate(4);
+    clauses
+}
+
+/// The clauses of a program of the shape `Fast::Cnf` stands for, or `None`: a clause is a
+/// term followed by `(term, or)` pairs (left-deep); clauses after the first end in `and`.
+fn cnf_form(program: &[Op]) -> Option<Vec<u32>> {
+    let mut code = Vec::new();
+    let (mut i, mut clauses) = (0, 0);
+    loop {
+        let Some(&Op::Term { term }) = program.get(i) else { return None };
+        let head = code.len();
+        code.extend([1, term]);
+        i += 1;
+        while let (Some(&Op::Term { term }), Some(Op::Or)) = (program.get(i), program.get(i + 1)) {
+            code.push(term);
+            code[head] += 1;
+            i += 2;
+        }
+        clauses += 1;
+        if clauses > 1 {
+            if program.get(i) != Some(&Op::And) {
+                return None;
+            }
+            i += 1;
+        }
+        if i == program.len() {
+            return Some(code);
+        }
+    }
 }
 
 fn fast_form(program: &[Op]) -> Fast {
@@ -258,12 +378,8 @@ pub struct Engine {
     plan: ValidPlan,
     values: Vec<f64>,
     mu: Vec<f64>,
-    /// Bit `t` set when `mu[t]` is not zero (of this evaluation's fuzzified variables).
-    nonzero: Vec<u64>,
     /// Every membership of this evaluation lies in `[0, 1]`: zero clauses may skip rules.
     unit_memberships: bool,
-    /// Whether zero clauses skip rules at all (off only to test that skipping changes nothing).
-    skip_zero_rules: bool,
     stack: Vec<f64>,
     /// Per-term activation of the ruleset being evaluated, indexed `slot * width + local term`.
     act: Vec<f64>,
@@ -294,6 +410,9 @@ pub struct Engine {
     flat: Option<Box<flat::FlatState>>,
     /// Per variable: a Tsukamoto output (weighted, every term monotonic: `Plan::tsukamoto_output`).
     tsukamoto: Vec<bool>,
+    /// Per term: its corners as a trapezoid and its height, when its shape is one
+    /// ([`Shape::as_trapezoid`](crate::membership::Shape::as_trapezoid)): fuzzified without dispatch.
+    corners: Vec<Option<([f64; 4], f64)>>,
 }
 
 fn needs_samples(d: Defuzzifier) -> bool {
@@ -317,6 +436,16 @@ impl Clone for Engine {
 
 impl Engine {
     /// An engine for a validated plan ([`Plan::validated`], [`Plan::from_json`]).
+    /// The same engine without its shortcuts — zero clauses, the packed rule loop
+    /// ([`Engine::fire_plain`]), the clause form of antecedents — to test that they change no bit.
+    #[cfg(test)]
+    fn without_shortcuts(plan: ValidPlan) -> Engine {
+        let mut e = Engine::new(plan);
+        let width = e.width;
+        e.fast = e.plan.rulesets.iter().map(|rs| FastRuleset::new(rs, &e.plan, width, false)).collect();
+        e
+    }
+
     pub fn new(plan: ValidPlan) -> Engine {
         let width = plan.variables.iter().map(|v| v.term_count as usize).max().unwrap_or(0);
         let slots = plan.rulesets.iter().map(|r| r.slot_vars.len()).max().unwrap_or(0).max(1);
@@ -359,9 +488,7 @@ impl Engine {
         Engine {
             values: vec![0.0; plan.variables.len()],
             mu: vec![0.0; plan.terms.len()],
-            nonzero: vec![0; plan.terms.len().div_ceil(64)],
             unit_memberships: true,
-            skip_zero_rules: true,
             stack: vec![0.0; depth],
             act: vec![0.0; slots * width.max(1)],
             width: width.max(1),
@@ -374,7 +501,7 @@ impl Engine {
             priorities: vec![f64::NAN; n_b],
             outputs: vec![0.0; plan.outputs.len()],
             set_buf: vec![0.0; max_n],
-            fast: plan.rulesets.iter().map(|rs| FastRuleset::new(rs, &plan, width.max(1))).collect(),
+            fast: plan.rulesets.iter().map(|rs| FastRuleset::new(rs, &plan, width.max(1), true)).collect(),
             tables: (0..plan.variables.len() as u32)
                 .map(|v| {
                     plan.var(v).output.as_ref().and_then(|o| sets::LinearTable::new(plan.terms_of(v), o.grid))
@@ -391,6 +518,7 @@ impl Engine {
             trace: None,
             flat: plan.flat.as_ref().map(|f| Box::new(flat::FlatState::new(&plan, f))),
             tsukamoto: (0..plan.variables.len() as u32).map(|v| plan.tsukamoto_output(v)).collect(),
+            corners: plan.terms.iter().map(|t| t.shape.as_trapezoid().map(|c| (c, t.height))).collect(),
             plan,
         }
     }
@@ -560,17 +688,15 @@ impl Engine {
         let var = self.plan.var(v);
         let x = self.values[v as usize];
         let first = var.first_term as usize;
+        let terms = self.plan.terms_of(v);
+        let corners = &self.corners[first..first + terms.len()];
         let mut unit = true;
-        for (k, t) in self.plan.terms_of(v).iter().enumerate() {
-            let m = t.membership(x);
-            self.mu[first + k] = m;
-            let (word, bit) = ((first + k) / 64, 1u64 << ((first + k) % 64));
-            if m == 0.0 {
-                self.nonzero[word] &= !bit;
-            } else {
-                self.nonzero[word] |= bit;
-            }
-            unit &= (0.0..=1.0).contains(&m);
+        for (k, (m, t)) in self.mu[first..first + terms.len()].iter_mut().zip(terms).enumerate() {
+            *m = match corners[k] {
+                Some((c, height)) => height * crate::membership::trapezoid(c, x),
+                None => t.membership(x),
+            };
+            unit &= (0.0..=1.0).contains(m);
         }
         self.unit_memberships &= unit;
     }
@@ -662,20 +788,69 @@ impl Engine {
         if let Some(t) = &mut self.trace {
             t.activations[r as usize] = vec![0.0; rs.rules.len()];
         }
-        let activation = |k: usize, mu: &[f64], stack: &mut Vec<f64>| {
-            let rule = &fast.rules[k];
-            let value = match rule.fast {
+        let highest = ops.activation == RuleActivation::Highest;
+        let plain = !highest && !general && self.trace.is_none() && !fast.plain.is_empty();
+        let (purpose, owner) = (rs.purpose, rs.behavior as usize);
+        if plain {
+            self.fire_plain(r);
+        } else {
+            self.fire_general(r, general);
+        }
+        for slot in 0..slots {
+            let var = self.plan.rulesets[r as usize].slot_vars[slot];
+            let target = match purpose {
+                Purpose::Priority => Target::Output { var },
+                Purpose::Behavior => self.plan.behaviors[owner].targets[slot],
+            };
+            self.slot_set(r, slot, var, target, weight, general);
+        }
+    }
+
+    /// Fires every rule of ruleset `r` into the activation cells, the common case packed:
+    /// no trace, no consequent hedges, and an aggregation whose scaled sets are shared (max,
+    /// or sums under Larsen's product). Contributions land in the same order as in
+    /// [`Engine::fire_general`], so results are the same to the bit.
+    fn fire_plain(&mut self, r: u32) {
+        let rs = &self.plan.rulesets[r as usize];
+        let ops = rs.operators;
+        let fast = &self.fast[r as usize];
+        let clauses = self.unit_memberships;
+        let max = ops.aggregation == SNorm::Max;
+        let (mu, act) = (&self.mu, &mut self.act);
+        for p in &fast.plain {
+            if p.guard != u32::MAX {
+                let g = mu[p.guard as usize];
+                if g.is_nan() || g <= 0.0 {
+                    continue; // the group's guard is zero
+                }
+            } else if clauses && fast.provably_zero(p.rule as usize, mu) {
+                continue; // the activation is exactly zero
+            }
+            let value = match p.fast {
                 Fast::One(t) => mu[t as usize],
                 Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
                 Fast::Or2(a, b) => ops.disjunction.apply(mu[a as usize], mu[b as usize]),
-                Fast::Program => {
-                    eval_program(&rs.rules[k].program, mu, stack, ops.conjunction, ops.disjunction)
-                }
+                _ => fast.degree(rs, p.rule as usize, mu, &mut self.stack),
             };
-            rule.weight * value
-        };
-        // `activation = highest`: only the rule of highest activation above 0 fires (ties: the
-        // earliest rule), found first.
+            let a = p.weight * value;
+            if a <= 0.0 {
+                continue; // a rule that did not fire adds nothing (NaN goes on, as in the general loop)
+            }
+            for &cell in &fast.plain_cells[p.cells.0 as usize..p.cells.1 as usize] {
+                let cell = &mut act[cell as usize];
+                *cell = if max { cell.max(a) } else { *cell + a };
+            }
+        }
+    }
+
+    /// Fires the rules of ruleset `r` in every other case: traced, `activation = highest`,
+    /// consequent hedges, or aggregations that keep every activation (into `pairs`).
+    fn fire_general(&mut self, r: u32, general: bool) {
+        let rs = &self.plan.rulesets[r as usize];
+        let ops = rs.operators;
+        let fast = &self.fast[r as usize];
+        let activation =
+            |k: usize, mu: &[f64], stack: &mut Vec<f64>| fast.rules[k].weight * fast.degree(rs, k, mu, stack);
         // `activation = highest`: only the rule of highest activation above 0 fires (ties: the
         // earliest rule), found first with its activation; otherwise every rule whose guard holds.
         let highest = ops.activation == RuleActivation::Highest;
@@ -691,7 +866,7 @@ impl Engine {
                 }
             }
         }
-        let clauses = self.skip_zero_rules && self.unit_memberships && self.trace.is_none();
+        let clauses = self.unit_memberships && self.trace.is_none();
         let every: &[u32] = if highest { &[] } else { &fast.order };
         let fired =
             winner.map(|(k, a)| (k, Some(a))).into_iter().chain(every.iter().map(|&k| (k as usize, None)));
@@ -705,7 +880,7 @@ impl Engine {
                             continue; // the group's guard is zero
                         }
                     }
-                    if clauses && rule.clauses.iter().any(|&(w, m)| self.nonzero[w as usize] & m == 0) {
+                    if clauses && fast.provably_zero(k, &self.mu) {
                         continue; // the activation is exactly zero
                     }
                     let a = activation(k, &self.mu, &mut self.stack);
@@ -738,16 +913,6 @@ impl Engine {
                 let cell = &mut self.act[cell as usize];
                 *cell = if ops.aggregation == SNorm::Max { cell.max(d) } else { *cell + d };
             }
-        }
-        let purpose = rs.purpose;
-        let owner = rs.behavior as usize;
-        for slot in 0..slots {
-            let var = self.plan.rulesets[r as usize].slot_vars[slot];
-            let target = match purpose {
-                Purpose::Priority => Target::Output { var },
-                Purpose::Behavior => self.plan.behaviors[owner].targets[slot],
-            };
-            self.slot_set(r, slot, var, target, weight, general);
         }
     }
 

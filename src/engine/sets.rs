@@ -209,7 +209,7 @@ fn envelope(table: &LinearTable, degrees: &[f64]) -> Moments {
     let mut slope = [0.0; MAX_ENVELOPE];
     if !table.masks.is_empty() {
         // The same walk over the intervals some active term is not zero on, by bit masks.
-        let active = degrees.iter().enumerate().fold(0u64, |m, (t, &d)| if d > 0.0 { m | 1 << t } else { m });
+        let active = degrees.iter().enumerate().fold(0u64, |m, (t, &d)| m | u64::from(d > 0.0) << t);
         for (j, &mask) in table.masks.iter().enumerate() {
             let mut bits = mask & active;
             if bits == 0 {

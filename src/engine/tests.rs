@@ -165,15 +165,24 @@ fn rows(plan: &crate::plan::Plan, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Skipping rules by their zero clauses changes no bit of any result.
+/// The engine's shortcuts change no bit of any result: skipping rules by their zero clauses,
+/// the packed rule loop, and antecedents in clause form instead of the stack machine.
 #[test]
-fn zero_clauses_skip_only_rules_that_add_nothing() {
+fn shortcuts_change_no_bit() {
     let plans = example_plans();
     assert!(plans.len() >= 5, "the examples compile");
+    let mut cnf = 0;
     for (name, plan) in plans {
         let valid = plan.clone().validated().unwrap();
-        let (mut fast, mut plain) = (super::Engine::new(valid.clone()), super::Engine::new(valid));
-        plain.skip_zero_rules = false;
+        let (mut fast, mut plain) =
+            (super::Engine::new(valid.clone()), super::Engine::without_shortcuts(valid));
+        cnf += fast
+            .fast
+            .iter()
+            .flat_map(|f| &f.rules)
+            .filter(|r| matches!(r.fast, super::Fast::Cnf(..)))
+            .count();
+        assert!(fast.fast.iter().any(|f| !f.plain.is_empty()), "{name}: the packed loop runs");
         let width = plan.inputs.len();
         let data = rows(&plan, 300);
         for row in data.chunks(width.max(1)).take(300) {
@@ -190,6 +199,7 @@ fn zero_clauses_skip_only_rules_that_add_nothing() {
             assert_eq!(bits(&fast), bits(&plain), "{name} {row:?}");
         }
     }
+    assert!(cnf > 0, "some example antecedent takes the clause form");
 }
 
 /// A batch gives each row what `eval` gives it alone, and says which row failed.

@@ -191,6 +191,7 @@ pub struct Term {
 
 impl Term {
     /// Height-scaled membership of a crisp value.
+    #[inline]
     pub fn membership(&self, x: f64) -> f64 {
         self.height * self.shape.eval(x)
     }
