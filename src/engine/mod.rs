@@ -405,6 +405,8 @@ pub struct Engine {
     crisp: Vec<f64>,
     policies: Vec<Option<Box<dyn Policy>>>,
     force_sampled: bool,
+    /// Off only in [`Engine::without_shortcuts`]: the slot moments without the active-term list.
+    shortcuts: bool,
     trace: Option<Trace>,
     /// Flat plans (imported FLL/FCL engines): their own state and evaluation (`flat.rs`).
     flat: Option<Box<flat::FlatState>>,
@@ -437,10 +439,12 @@ impl Clone for Engine {
 impl Engine {
     /// An engine for a validated plan ([`Plan::validated`], [`Plan::from_json`]).
     /// The same engine without its shortcuts — zero clauses, the packed rule loop
-    /// ([`Engine::fire_plain`]), the clause form of antecedents — to test that they change no bit.
+    /// ([`Engine::fire_plain`]), the clause form of antecedents, slot moments without the list of
+    /// active terms — to test that they change no bit.
     #[cfg(test)]
     fn without_shortcuts(plan: ValidPlan) -> Engine {
         let mut e = Engine::new(plan);
+        e.shortcuts = false;
         let width = e.width;
         e.fast = e.plan.rulesets.iter().map(|rs| FastRuleset::new(rs, &e.plan, width, false)).collect();
         e
@@ -515,6 +519,7 @@ impl Engine {
             crisp: vec![0.0; max_targets],
             policies: (0..n_b).map(|_| None).collect(),
             force_sampled: false,
+            shortcuts: true,
             trace: None,
             flat: plan.flat.as_ref().map(|f| Box::new(flat::FlatState::new(&plan, f))),
             tsukamoto: (0..plan.variables.len() as u32).map(|v| plan.tsukamoto_output(v)).collect(),
@@ -922,6 +927,50 @@ impl Engine {
         let spec = v.output.as_ref().expect("slot variables are outputs");
         let grid = spec.grid;
         let first = v.first_term;
+        let ops = self.plan.rulesets[r as usize].operators;
+        // The common case without the list of active terms: Larsen implication, max
+        // aggregation, centroid-like defuzzification (the same arithmetic as `closed_form`).
+        if self.shortcuts
+            && !general
+            && !self.force_sampled
+            && !spec.defuzzifier.is_weighted()
+            && ops.implication == TNorm::Product
+            && ops.aggregation == SNorm::Max
+        {
+            let acc = match target {
+                Target::Output { var } => &mut self.var_acc[var as usize],
+                Target::Child { behavior } => &mut self.child_acc[behavior as usize],
+            };
+            let degrees = &self.act[slot * self.width..slot * self.width + v.term_count as usize];
+            let table = self.tables[var as usize].as_ref();
+            if acc.samples.is_empty() && degrees.len() <= 64 {
+                let (mut mask, mut count, mut only) = (0u64, 0, 0);
+                for (t, &d) in degrees.iter().enumerate() {
+                    if d > 0.0 {
+                        (mask, count, only) = (mask | 1 << t, count + 1, t);
+                    }
+                }
+                let moments = match (count, table) {
+                    (0, _) => return,
+                    (1, _) => {
+                        let (m, d) = (self.plan.terms[first as usize + only].moments, degrees[only]);
+                        Some((0.0 + d * m.0, 0.0 + d * m.1))
+                    }
+                    (k, Some(table)) if k <= sets::MAX_ENVELOPE => {
+                        Some(sets::envelope_masked(table, degrees, mask))
+                    }
+                    _ => None,
+                };
+                if let Some((s0, s1)) = moments {
+                    acc.s0 += weight * s0;
+                    acc.s1 += weight * s1;
+                    if matches!(target, Target::Child { .. }) {
+                        acc.m1 += s1;
+                    }
+                    return;
+                }
+            }
+        }
         self.active.clear();
         if general {
             self.active.extend(self.pairs.iter().filter(|(s, _)| *s as usize == slot).map(|(_, a)| *a));
@@ -936,7 +985,6 @@ impl Engine {
         if self.active.is_empty() {
             return;
         }
-        let ops = self.plan.rulesets[r as usize].operators;
         let acc = match target {
             Target::Output { var } => &mut self.var_acc[var as usize],
             Target::Child { behavior } => &mut self.child_acc[behavior as usize],

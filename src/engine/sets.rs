@@ -197,46 +197,20 @@ fn pl_at(points: &[(f64, f64)], cursor: &mut usize, x: f64) -> f64 {
 }
 
 /// Most terms an envelope handles in closed form (more fall back to sampling).
-const MAX_ENVELOPE: usize = 8;
+pub const MAX_ENVELOPE: usize = 8;
 
 /// Moments of `max_t A_t μ_t` for piecewise-linear `μ_t`, exact: on each interval between
 /// breakpoints every line is linear; the upper envelope of the lines that are not zero there is
 /// walked from left to right, and each of its linear pieces summed in closed form.
 fn envelope(table: &LinearTable, degrees: &[f64]) -> Moments {
+    if !table.masks.is_empty() {
+        let active = degrees.iter().enumerate().fold(0u64, |m, (t, &d)| m | u64::from(d > 0.0) << t);
+        return envelope_masked(table, degrees, active);
+    }
     let width = table.xs.len();
     let mut acc: Moments = (0.0, 0.0);
     let mut y0 = [0.0; MAX_ENVELOPE];
     let mut slope = [0.0; MAX_ENVELOPE];
-    if !table.masks.is_empty() {
-        // The same walk over the intervals some active term is not zero on, by bit masks.
-        let active = degrees.iter().enumerate().fold(0u64, |m, (t, &d)| m | u64::from(d > 0.0) << t);
-        for (j, &mask) in table.masks.iter().enumerate() {
-            let mut bits = mask & active;
-            if bits == 0 {
-                continue;
-            }
-            let (x0, x1) = (table.xs[j], table.xs[j + 1]);
-            let mut k = 0;
-            while bits != 0 && k < MAX_ENVELOPE {
-                let t = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let row = t * width;
-                let (v0, v1) = (table.values[row + j], table.values[row + j + 1]);
-                let d = degrees[t];
-                y0[k] = d * v0;
-                slope[k] = d * (v1 - v0) / (x1 - x0);
-                k += 1;
-            }
-            let (k_start, k_end) = (table.bounds[j], table.bounds[j + 1]);
-            if k == 1 {
-                let b = slope[0];
-                table.add_line(&mut acc, k_start, k_end, y0[0] - b * x0, b);
-            } else {
-                walk(table, &y0[..k], &slope[..k], x0, x1, k_start, k_end, &mut acc);
-            }
-        }
-        return acc;
-    }
     for (j, terms) in table.nonzero.iter().enumerate() {
         let (x0, x1) = (table.xs[j], table.xs[j + 1]);
         let mut k = 0;
@@ -261,6 +235,42 @@ fn envelope(table: &LinearTable, degrees: &[f64]) -> Moments {
             _ => {}
         }
         walk(table, &y0[..k], &slope[..k], x0, x1, k_start, k_end, &mut acc);
+    }
+    acc
+}
+
+/// [`envelope`] for a table with bit masks (at most 64 terms), given the mask of the terms
+/// whose degree is above 0: the walk visits only the intervals some active term is not zero on.
+pub fn envelope_masked(table: &LinearTable, degrees: &[f64], active: u64) -> Moments {
+    debug_assert!(!table.masks.is_empty());
+    let width = table.xs.len();
+    let mut acc: Moments = (0.0, 0.0);
+    let mut y0 = [0.0; MAX_ENVELOPE];
+    let mut slope = [0.0; MAX_ENVELOPE];
+    for (j, &mask) in table.masks.iter().enumerate() {
+        let mut bits = mask & active;
+        if bits == 0 {
+            continue;
+        }
+        let (x0, x1) = (table.xs[j], table.xs[j + 1]);
+        let mut k = 0;
+        while bits != 0 && k < MAX_ENVELOPE {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let row = t * width;
+            let (v0, v1) = (table.values[row + j], table.values[row + j + 1]);
+            let d = degrees[t];
+            y0[k] = d * v0;
+            slope[k] = d * (v1 - v0) / (x1 - x0);
+            k += 1;
+        }
+        let (k_start, k_end) = (table.bounds[j], table.bounds[j + 1]);
+        if k == 1 {
+            let b = slope[0];
+            table.add_line(&mut acc, k_start, k_end, y0[0] - b * x0, b);
+        } else {
+            walk(table, &y0[..k], &slope[..k], x0, x1, k_start, k_end, &mut acc);
+        }
     }
     acc
 }

@@ -166,7 +166,8 @@ fn rows(plan: &crate::plan::Plan, n: usize) -> Vec<f64> {
 }
 
 /// The engine's shortcuts change no bit of any result: skipping rules by their zero clauses,
-/// the packed rule loop, and antecedents in clause form instead of the stack machine.
+/// the packed rule loop, antecedents in clause form instead of the stack machine, and slot
+/// moments computed without the list of active terms.
 #[test]
 fn shortcuts_change_no_bit() {
     let plans = example_plans();
