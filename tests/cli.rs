@@ -2,41 +2,15 @@
 //! through `std::process::Command`, with exit codes, standard output and standard error checked.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
+mod common;
+use common::{code, fzb, stderr, stdout};
+
 /// `374.85 / 53.5`: the heater at 25° by hand (see `tests/engine.rs`).
 const HEATER_AT_25: f64 = 374.85 / 53.5;
-
-/// Runs `fzb` with `args` from the crate root (so `examples/…` paths resolve).
-fn fzb<I, S>(args: I) -> Output
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
-    Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the fzb binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("stdout is UTF-8")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
-}
-
-/// The exit code; a panic (101) or a signal fails the test with the output shown.
-fn code(o: &Output) -> i32 {
-    let c = o.status.code().unwrap_or_else(|| panic!("killed by a signal: {}", stderr(o)));
-    assert_ne!(c, 101, "fzb panicked:\n{}", stderr(o));
-    c
-}
 
 /// Asserts a successful run and returns its standard output.
 fn ok(o: &Output) -> String {

@@ -9,27 +9,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-/// Runs `fzb` with `args` from the crate root.
-fn fzb<I, S>(args: I) -> Output
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
-    Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("the fzb binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{fzb, stderr, stdout};
 
 /// Asserts exit code `want` and returns standard output and standard error.
 fn exits(o: &Output, want: i32) -> (String, String) {

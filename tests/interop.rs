@@ -4,9 +4,9 @@
 //! Tests that use the shared reference engines skip when it is absent (see interop_conformance).
 
 mod common;
+use common::{fzb, stderr, stdout};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use fzb::engine::Engine;
 use fzb::interop::{self, Format, ImportOptions, InteropCode};
@@ -815,18 +815,6 @@ impl Scratch {
     }
 }
 
-fn fzb<const N: usize>(args: [&str; N]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fzb")).args(args).output().unwrap()
-}
-
-fn out(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 #[test]
 fn eval_fld_writes_inputs_then_outputs_and_checks() {
     let dir = Scratch::new("eval_fld");
@@ -840,30 +828,30 @@ fn eval_fld_writes_inputs_then_outputs_and_checks() {
     // Extra columns (`food`) are ignored; outputs of the file are compared by name.
     let data = dir.write("in.fld", "food service tip\n1 0 nan\n2 5 nan\n3 10 nan\n");
     let o = fzb(["eval", &engine, "--fld", &data]);
-    assert!(o.status.success(), "{}", err(&o));
-    let lines: Vec<String> = out(&o).lines().map(str::to_string).collect();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<String> = stdout(&o).lines().map(str::to_string).collect();
     assert_eq!(lines[0], "service tip");
     assert!(lines[1].starts_with("0.000000000 "), "{}", lines[1]);
     assert_eq!(lines.len(), 4);
     let written = dir.path("out.fld");
     let o = fzb(["eval", &engine, "--fld", &data, "--output", &written]);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&written).unwrap();
     assert_eq!(text, lines.join("\n") + "\n");
     // Its own output checks clean; a wrong value fails with the worst rows named.
     let o = fzb(["eval", &engine, "--fld", &written, "--check"]);
-    assert!(o.status.success(), "{}{}", out(&o), err(&o));
-    assert!(out(&o).contains("ok: 3 rows"), "{}", out(&o));
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("ok: 3 rows"), "{}", stdout(&o));
     let mut wrong_lines: Vec<String> = text.lines().map(str::to_string).collect();
     wrong_lines[2] = "5.000000000 99.000000000".into();
     let wrong = dir.write("wrong.fld", &(wrong_lines.join("\n") + "\n"));
     let o = fzb(["eval", &engine, "--fld", &wrong, "--check", "--tolerance", "1e-9"]);
-    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
-    assert!(err(&o).contains("differ by more than") && err(&o).contains("line "), "{}", err(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("differ by more than") && stderr(&o).contains("line "), "{}", stderr(&o));
     // Rows where nothing fires are `nan`, as fuzzylite writes them.
     let data = dir.write("none.fld", "service\n10\n");
     let o = fzb(["eval", &engine, "--fld", &data]);
-    assert!(out(&o).contains("nan"), "{}", out(&o));
+    assert!(stdout(&o).contains("nan"), "{}", stdout(&o));
 }
 
 #[test]
@@ -874,14 +862,14 @@ fn eval_fld_reports_bad_files() {
     let missing = dir.write("missing.fld", "food\n1\n");
     let o = fzb(["eval", &engine, "--fld", &missing]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(err(&o).contains("no column `service`"), "{}", err(&o));
+    assert!(stderr(&o).contains("no column `service`"), "{}", stderr(&o));
     let broken = dir.write("broken.fld", "service\n1 2\nx\n");
     let o = fzb(["eval", &engine, "--fld", &broken, "--diagnostics", "short"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(err(&o).contains("I0001") && err(&o).contains("I0203"), "{}", err(&o));
+    assert!(stderr(&o).contains("I0001") && stderr(&o).contains("I0203"), "{}", stderr(&o));
     let o = fzb(["eval", &engine, "--fld", &dir.write("n.fld", "service\n5\n"), "--check"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(err(&o).contains("nothing to check"), "{}", err(&o));
+    assert!(stderr(&o).contains("nothing to check"), "{}", stderr(&o));
 }
 
 #[test]
@@ -890,22 +878,27 @@ fn eval_and_convert_report_import_diagnostics() {
     let bad = dir.write("bad.fll", &ts_centroid());
     let o = fzb(["eval", &bad, "--set", "x=0.5", "--diagnostics", "short"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(err(&o).contains("error[I0401]") && err(&o).contains("bad.fll:14"), "{}", err(&o));
+    assert!(stderr(&o).contains("error[I0401]") && stderr(&o).contains("bad.fll:14"), "{}", stderr(&o));
     let hybrid = dir.write("hybrid.fll", ENGINE_HYBRID);
     let o = fzb(["eval", &hybrid, "--set", "x=0.5", "--skip-takagi-sugeno", "--diagnostics", "short"]);
-    assert!(o.status.success(), "{}", err(&o));
-    assert!(err(&o).contains("warning[I0401]") && out(&o).contains("m = "), "{}{}", out(&o), err(&o));
-    assert!(!out(&o).contains("ts = "), "{}", out(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning[I0401]") && stdout(&o).contains("m = "),
+        "{}{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    assert!(!stdout(&o).contains("ts = "), "{}", stdout(&o));
     // Without the option the Takagi-Sugeno output runs: (1 · 0.2 + 1 · (0.5 · 0.5 + 0.1)) / 2.
     let o = fzb(["eval", &hybrid, "--set", "x=0.5"]);
-    assert!(o.status.success() && out(&o).contains("ts = 0.275"), "{}{}", out(&o), err(&o));
+    assert!(o.status.success() && stdout(&o).contains("ts = 0.275"), "{}{}", stdout(&o), stderr(&o));
     let chained = dir.write("chained.fll", CHAINED);
     let o = fzb(["convert", &chained, &dir.path("chained.fzb"), "--diagnostics", "short"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(err(&o).contains("I0501") && err(&o).contains("nothing written"), "{}", err(&o));
+    assert!(stderr(&o).contains("I0501") && stderr(&o).contains("nothing written"), "{}", stderr(&o));
     assert!(!Path::new(&dir.path("chained.fzb")).exists());
     let o = fzb(["convert", &chained, &dir.path("chained.txt")]);
-    assert!(err(&o).contains("extension"), "{}", err(&o));
+    assert!(stderr(&o).contains("extension"), "{}", stderr(&o));
 }
 
 #[test]
@@ -919,12 +912,12 @@ fn convert_round_trips_through_the_binary() {
         ),
     );
     let data = dir.write("in.fld", "service\n0\n1.5\n3\n4.5\n6\n");
-    let reference = out(&fzb(["eval", &engine, "--fld", &data]));
+    let reference = stdout(&fzb(["eval", &engine, "--fld", &data]));
     for ext in ["fzb", "fcl", "fll"] {
         let converted = dir.path(&format!("t2.{ext}"));
         let o = fzb(["convert", &engine, &converted, "--diagnostics", "short"]);
-        assert!(o.status.success(), "{ext}: {}", err(&o));
-        let again = out(&fzb(["eval", &converted, "--fld", &data]));
+        assert!(o.status.success(), "{ext}: {}", stderr(&o));
+        let again = stdout(&fzb(["eval", &converted, "--fld", &data]));
         if ext == "fll" {
             assert_eq!(again, reference);
         } else {
@@ -940,7 +933,7 @@ fn convert_round_trips_through_the_binary() {
         }
     }
     let o = fzb(["convert", "examples/heater.fzb", &dir.path("heater.fll")]);
-    assert!(o.status.success(), "{}", err(&o));
+    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(dir.path("heater.fll")).unwrap();
     assert!(text.starts_with("Engine: heating"), "{text}");
 }

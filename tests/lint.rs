@@ -7,11 +7,13 @@
 
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::process::{Command, Output};
 
 use fzb::FileProvider;
 use fzb::lint::{LINTS, LintLevel, Options, Report};
 use proptest::prelude::*;
+
+mod common;
+use common::{code, fzb, stderr};
 
 /// Reads files relative to the crate root (where `cargo test` runs).
 struct Disk;
@@ -185,24 +187,6 @@ fn attributes_reach_the_model() {
 }
 
 // ------------------------------------------------------------------------------------ the binary
-
-fn fzb<const N: usize>(args: [&str; N]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the fzb binary runs")
-}
-
-fn code(o: &Output) -> i32 {
-    let c = o.status.code().expect("not killed by a signal");
-    assert_ne!(c, 101, "fzb panicked:\n{}", String::from_utf8_lossy(&o.stderr));
-    c
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 #[test]
 fn command_line_levels_and_exit_codes() {

@@ -6,19 +6,13 @@
 //! `fzb plot --surface … --contours N` (item 3; the marching squares are unit-tested in
 //! `src/plot/contour.rs`).
 
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-const DAG: &str = "tests/corpus/ok/hierarchy_dag_levels_overrides.fzb";
+mod common;
+use common::fzb;
 
-fn fzb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the fzb binary runs")
-}
+const DAG: &str = "tests/corpus/ok/hierarchy_dag_levels_overrides.fzb";
 
 /// Standard output of a run that must exit with `code`.
 fn exits(args: &[&str], code: i32) -> (String, String) {

@@ -8,11 +8,14 @@
 //! `chromium`, unless `FZB_REQUIRE_CHROMIUM=1`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use fzb::engine::Engine;
 use fzb::plan::Plan;
 use fzb::sim::{self, Controller, Environment, Task};
+
+mod common;
+use common::fzb;
 
 const FILE: &str = "examples/flocking_ca_gs_ra.fzb";
 const TASK: &str = "flocking-ca-gs-ra-2d";
@@ -30,14 +33,6 @@ fn example(path: &str) -> Plan {
 
 fn env() -> Environment {
     Environment::from_json(&std::fs::read_to_string(root(ENV)).unwrap()).unwrap()
-}
-
-fn fzb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
 }
 
 fn ok(args: &[&str]) -> String {

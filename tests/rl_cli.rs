@@ -7,19 +7,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn fzb<I, S>(args: I) -> Output
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
-    let o = Command::new(env!("CARGO_BIN_EXE_fzb"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the fzb binary runs");
-    assert_ne!(o.status.code(), Some(101), "fzb panicked:\n{}", String::from_utf8_lossy(&o.stderr));
-    o
-}
+mod common;
+use common::fzb;
 
 fn ok(o: &Output) -> String {
     assert!(o.status.success(), "fzb failed:\n{}", String::from_utf8_lossy(&o.stderr));
