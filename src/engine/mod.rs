@@ -140,11 +140,14 @@ struct FastRuleset {
     /// The order rules fire in: each group's rules, groups in order, then `always` (the order
     /// of contributions to sums, kept so results do not move by an ulp).
     order: Vec<u32>,
-    /// The rules again, in `order`, packed for [`Engine::fire_plain`]; empty when some rule
-    /// has a consequent hedge (those take the general loop).
+    /// The rules again, in `order`, packed for [`Engine::fire_plain`].
     plain: Vec<PlainRule>,
     /// Activation cells of the plain rules' consequents (`PlainRule::cells` ranges over it).
     plain_cells: Vec<u32>,
+    /// Per entry of `plain_cells`: its consequent's hedges, a range of `plain_hedges`.
+    hedge_ranges: Vec<(u32, u32)>,
+    /// The hedges of every consequent, in their order in the rule (applied last to first).
+    plain_hedges: Vec<Hedge>,
     /// The terms of every rule's zero clauses (`FastRule::clauses` ranges over it).
     clause_terms: Vec<u32>,
     /// The clauses of every `Fast::Cnf` antecedent.
@@ -187,11 +190,13 @@ impl FastRuleset {
     }
 }
 
-/// A rule without consequent hedges, packed for the loop most evaluations run
-/// ([`Engine::fire_plain`]): no trace, every rule fires, shareable aggregation.
+/// A rule packed for the loop most evaluations run ([`Engine::fire_plain`]): no trace, every
+/// rule fires, shareable aggregation.
 #[derive(Clone, Copy, Debug)]
 struct PlainRule {
     fast: Fast,
+    /// Some consequent has a hedge (then the rule has no guard and no zero clauses).
+    hedged: bool,
     /// The group guard term, or `u32::MAX`.
     guard: u32,
     weight: f64,
@@ -263,13 +268,19 @@ impl FastRuleset {
             .flat_map(|(_, ks)| ks.iter().copied())
             .chain(out.always.iter().copied())
             .collect();
-        if shortcuts && out.rules.iter().all(|r| !r.hedged) {
+        if shortcuts {
             for &k in &out.order {
                 let rule = &out.rules[k as usize];
                 let start = out.plain_cells.len() as u32;
                 out.plain_cells.extend(rule.cells.iter().map(|c| c.0));
+                for c in &rs.rules[k as usize].consequents {
+                    let from = out.plain_hedges.len() as u32;
+                    out.plain_hedges.extend(c.hedges.iter().copied());
+                    out.hedge_ranges.push((from, out.plain_hedges.len() as u32));
+                }
                 out.plain.push(PlainRule {
                     fast: rule.fast,
+                    hedged: rule.hedged,
                     guard: rule.group.unwrap_or(u32::MAX),
                     weight: rule.weight,
                     rule: k,
@@ -838,10 +849,25 @@ impl Engine {
                 _ => fast.degree(rs, p.rule as usize, mu, &mut self.stack),
             };
             let a = p.weight * value;
+            let (from, to) = (p.cells.0 as usize, p.cells.1 as usize);
+            if p.hedged {
+                // A hedged consequent may assign though the rule did not fire (`is not T`).
+                for (&cell, &(h0, h1)) in fast.plain_cells[from..to].iter().zip(&fast.hedge_ranges[from..to])
+                {
+                    let d =
+                        fast.plain_hedges[h0 as usize..h1 as usize].iter().rev().fold(a, |d, h| h.apply(d));
+                    if d <= 0.0 {
+                        continue;
+                    }
+                    let cell = &mut act[cell as usize];
+                    *cell = if max { cell.max(d) } else { *cell + d };
+                }
+                continue;
+            }
             if a <= 0.0 {
                 continue; // a rule that did not fire adds nothing (NaN goes on, as in the general loop)
             }
-            for &cell in &fast.plain_cells[p.cells.0 as usize..p.cells.1 as usize] {
+            for &cell in &fast.plain_cells[from..to] {
                 let cell = &mut act[cell as usize];
                 *cell = if max { cell.max(a) } else { *cell + a };
             }

@@ -170,8 +170,23 @@ fn rows(plan: &crate::plan::Plan, n: usize) -> Vec<f64> {
 /// moments computed without the list of active terms.
 #[test]
 fn shortcuts_change_no_bit() {
-    let plans = example_plans();
+    let mut plans = example_plans();
     assert!(plans.len() >= 5, "the examples compile");
+    // No example hedges a consequent (evolved rulesets do): `ca_gs` with `very` and `not` ones.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/ca_gs.fzb")).unwrap();
+    let text = text.replace(" is FULL", " is very FULL").replace("goal_seek is LOW", "goal_seek is not LOW");
+    let files = crate::MemoryFiles::default().with("hedged.fzb", text.into_bytes());
+    let checked = crate::check("hedged.fzb", &files);
+    let hedged = crate::plan::compile_named(checked.model.as_ref().unwrap(), &checked.sources, None).unwrap();
+    assert!(
+        hedged
+            .rulesets
+            .iter()
+            .flat_map(|r| &r.rules)
+            .flat_map(|r| &r.consequents)
+            .any(|c| c.hedges.len() == 1)
+    );
+    plans.push(("hedged.fzb".into(), hedged));
     let mut cnf = 0;
     for (name, plan) in plans {
         let valid = plan.clone().validated().unwrap();
