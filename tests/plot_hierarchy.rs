@@ -6,7 +6,6 @@
 //! `fzb plot --surface … --contours N` (item 3; the marching squares are unit-tested in
 //! `src/plot/contour.rs`).
 
-
 use serde_json::Value;
 
 mod common;
