@@ -95,6 +95,24 @@ impl Acc {
         (self.s0, self.s1, self.m1, self.w0, self.w1) = (0.0, 0.0, 0.0, 0.0, 0.0);
         self.samples.fill(0.0);
     }
+
+    /// Adds one slot's set moments `(s0, s1)` at `weight`; a child's DOA set also counts
+    /// unweighted toward S_p (eq. 3.25).
+    fn add_moments(&mut self, weight: f64, (s0, s1): sets::Moments, child: bool) {
+        self.s0 += weight * s0;
+        self.s1 += weight * s1;
+        if child {
+            self.m1 += s1;
+        }
+    }
+}
+
+/// The accumulator a target sums into: an output variable's or a child behavior's DOA set.
+fn acc_of<'a>(var_acc: &'a mut [Acc], child_acc: &'a mut [Acc], target: Target) -> &'a mut Acc {
+    match target {
+        Target::Output { var } => &mut var_acc[var as usize],
+        Target::Child { behavior } => &mut child_acc[behavior as usize],
+    }
 }
 
 /// An antecedent in the shape most rules have, evaluated without the stack machine.
@@ -154,6 +172,22 @@ struct FastRuleset {
     cnf: Vec<u32>,
 }
 
+/// A rule packed for the loop most evaluations run ([`Engine::fire_plain`]): no trace, every
+/// rule fires, shareable aggregation.
+#[derive(Clone, Copy, Debug)]
+struct PlainRule {
+    fast: Fast,
+    /// Some consequent has a hedge (then the rule has no guard and no zero clauses).
+    hedged: bool,
+    /// The group guard term, or `u32::MAX`.
+    guard: u32,
+    weight: f64,
+    /// The rule's index in its ruleset (for `Fast::Program` and its zero clauses).
+    rule: u32,
+    /// `plain_cells[cells.0..cells.1]`.
+    cells: (u32, u32),
+}
+
 impl FastRuleset {
     /// The antecedent's degree of rule `k` (before the rule's weight), as the stack machine
     /// computes it: the same operations in the same order.
@@ -188,25 +222,7 @@ impl FastRuleset {
             self.clause_terms[start as usize..end as usize].iter().all(|&t| mu[t as usize] == 0.0)
         })
     }
-}
 
-/// A rule packed for the loop most evaluations run ([`Engine::fire_plain`]): no trace, every
-/// rule fires, shareable aggregation.
-#[derive(Clone, Copy, Debug)]
-struct PlainRule {
-    fast: Fast,
-    /// Some consequent has a hedge (then the rule has no guard and no zero clauses).
-    hedged: bool,
-    /// The group guard term, or `u32::MAX`.
-    guard: u32,
-    weight: f64,
-    /// The rule's index in its ruleset (for `Fast::Program` and its zero clauses).
-    rule: u32,
-    /// `plain_cells[cells.0..cells.1]`.
-    cells: (u32, u32),
-}
-
-impl FastRuleset {
     /// The engine form of `rs`; without `shortcuts`, no zero clauses, clause forms or packed
     /// rules (the reference the shortcuts are tested against).
     fn new(rs: &crate::plan::Ruleset, plan: &Plan, width: usize, shortcuts: bool) -> FastRuleset {
@@ -842,6 +858,8 @@ impl Engine {
             } else if clauses && fast.provably_zero(p.rule as usize, mu) {
                 continue; // the activation is exactly zero
             }
+            // `FastRuleset::degree`'s three cheapest forms inline (measured for `Or2`: through
+            // `degree`, ca_gs took 11,451 instructions per evaluation against 11,230).
             let value = match p.fast {
                 Fast::One(t) => mu[t as usize],
                 Fast::And2(a, b) => ops.conjunction.apply(mu[a as usize], mu[b as usize]),
@@ -963,10 +981,7 @@ impl Engine {
             && ops.implication == TNorm::Product
             && ops.aggregation == SNorm::Max
         {
-            let acc = match target {
-                Target::Output { var } => &mut self.var_acc[var as usize],
-                Target::Child { behavior } => &mut self.child_acc[behavior as usize],
-            };
+            let acc = acc_of(&mut self.var_acc, &mut self.child_acc, target);
             let degrees = &self.act[slot * self.width..slot * self.width + v.term_count as usize];
             let table = self.tables[var as usize].as_ref();
             if acc.samples.is_empty() && degrees.len() <= 64 {
@@ -987,12 +1002,8 @@ impl Engine {
                     }
                     _ => None,
                 };
-                if let Some((s0, s1)) = moments {
-                    acc.s0 += weight * s0;
-                    acc.s1 += weight * s1;
-                    if matches!(target, Target::Child { .. }) {
-                        acc.m1 += s1;
-                    }
+                if let Some(m) = moments {
+                    acc.add_moments(weight, m, matches!(target, Target::Child { .. }));
                     return;
                 }
             }
@@ -1011,10 +1022,7 @@ impl Engine {
         if self.active.is_empty() {
             return;
         }
-        let acc = match target {
-            Target::Output { var } => &mut self.var_acc[var as usize],
-            Target::Child { behavior } => &mut self.child_acc[behavior as usize],
-        };
+        let acc = acc_of(&mut self.var_acc, &mut self.child_acc, target);
         let is_child = matches!(target, Target::Child { .. });
         if spec.defuzzifier.is_weighted() {
             let tsukamoto = self.tsukamoto[var as usize];
@@ -1078,11 +1086,7 @@ impl Engine {
                 sets::moments_of(buf, &self.points[var as usize])
             }
         };
-        acc.s0 += weight * s0;
-        acc.s1 += weight * s1;
-        if is_child {
-            acc.m1 += s1;
-        }
+        acc.add_moments(weight, (s0, s1), is_child);
     }
 
     fn run_policy(&mut self, b: usize, weight: f64) {
@@ -1109,10 +1113,7 @@ impl Engine {
             }
             let y = y.clamp(v.min, v.max);
             let grid = v.output.as_ref().expect("outputs have a spec").grid;
-            let acc = match target {
-                Target::Output { var } => &mut self.var_acc[var as usize],
-                Target::Child { behavior } => &mut self.child_acc[behavior as usize],
-            };
+            let acc = acc_of(&mut self.var_acc, &mut self.child_acc, target);
             // A singleton of mass 1 at y.
             acc.s0 += weight;
             acc.s1 += weight * y;
