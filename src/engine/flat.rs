@@ -479,7 +479,14 @@ impl Engine {
             (FlatDefuzzifier::Bisector, Compat::Fuzzylite8) => bisector8(y, xs),
             (FlatDefuzzifier::Bisector, Compat::Fuzzylite6) => bisector6(y, xs, grid.step()),
             // Outside `lo..hi` the samples are 0, and 0 is never a maximum here.
-            (d, Compat::Fuzzylite8) => maximum8(d, &y[lo..hi], &xs[lo..hi]),
+            (d, Compat::Fuzzylite8) => {
+                let which = match d {
+                    FlatDefuzzifier::SmallestOfMaximum => sets::Maximum::Smallest,
+                    FlatDefuzzifier::LargestOfMaximum => sets::Maximum::Largest,
+                    _ => sets::Maximum::Mean,
+                };
+                sets::of_maximum(which, &y[lo..hi], |i| xs[lo + i]).unwrap_or(f64::NAN)
+            }
             (d, Compat::Fuzzylite6) => maximum6(d, y, xs, grid.step()),
         };
         st.buf = buf;
@@ -692,45 +699,6 @@ fn bisector6(y: &[f64], xs: &[f64], step: f64) -> f64 {
     (la * xr + ra * xl) / (la + ra)
 }
 
-/// Lanes of the chunked scans in `maximum8`.
-const LANES: usize = 8;
-
-/// pyfuzzylite 8's smallest, largest and mean of maximum: over the samples above 0 equal to the
-/// largest sample, the first, the last, or the mean of their `xs` (summed in order); nan when
-/// no sample is above 0. The same bits as a fold with `f64::max` and one filtered pass
-/// (`maximum8_reference` in the tests), in independent lanes: the maximum of numbers does not
-/// depend on their order, nan samples are skipped by both, and a sample equal to a positive
-/// maximum is above 0. Only chunks holding a maximal sample are walked one by one.
-fn maximum8(d: FlatDefuzzifier, y: &[f64], xs: &[f64]) -> f64 {
-    let mut lanes = [f64::NEG_INFINITY; LANES];
-    let chunks = y.chunks_exact(LANES);
-    for &m in chunks.remainder() {
-        lanes[0] = if m > lanes[0] { m } else { lanes[0] };
-    }
-    for c in chunks {
-        for (l, &m) in lanes.iter_mut().zip(c) {
-            *l = if m > *l { m } else { *l };
-        }
-    }
-    let top = lanes.iter().fold(f64::NEG_INFINITY, |a, &b| if b > a { b } else { a });
-    // (`top` is never nan: nan samples never win a comparison.)
-    if top <= 0.0 {
-        return f64::NAN;
-    }
-    // The chunks (by first index) holding a sample equal to `top`, in order.
-    let hits = y.chunks(LANES).enumerate().filter(|(_, c)| c.iter().fold(false, |h, &m| h | (m == top)));
-    let at_top = hits
-        .flat_map(|(k, c)| c.iter().enumerate().filter(|(_, m)| **m == top).map(move |(j, _)| k * LANES + j));
-    match d {
-        FlatDefuzzifier::SmallestOfMaximum => at_top.map(|i| xs[i]).next().unwrap_or(f64::NAN),
-        FlatDefuzzifier::LargestOfMaximum => at_top.map(|i| xs[i]).next_back().unwrap_or(f64::NAN),
-        _ => {
-            let (count, sum) = at_top.fold((0usize, 0.0), |(c, s), i| (c + 1, s + xs[i]));
-            sum / count as f64
-        }
-    }
-}
-
 /// fuzzylite 6's mean (middle of the first plateau), smallest and largest of maximum.
 fn maximum6(d: FlatDefuzzifier, y: &[f64], points: &[f64], step: f64) -> f64 {
     let c = Compat::Fuzzylite6;
@@ -773,53 +741,5 @@ fn maximum6(d: FlatDefuzzifier, y: &[f64], points: &[f64], step: f64) -> f64 {
             }
             (xl + xs) / 2.0
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{FlatDefuzzifier, maximum8};
-
-    /// The definition `maximum8` keeps the bits of.
-    fn maximum8_reference(d: FlatDefuzzifier, y: &[f64], xs: &[f64]) -> f64 {
-        let top = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let at_top = || y.iter().enumerate().filter(|(_, m)| **m > 0.0 && **m == top).map(|(i, _)| i);
-        match d {
-            FlatDefuzzifier::SmallestOfMaximum => at_top().next().map_or(f64::NAN, |i| xs[i]),
-            FlatDefuzzifier::LargestOfMaximum => at_top().next_back().map_or(f64::NAN, |i| xs[i]),
-            _ => {
-                let (count, sum) = at_top().fold((0usize, 0.0), |(c, s), i| (c + 1, s + xs[i]));
-                if count == 0 { f64::NAN } else { sum / count as f64 }
-            }
-        }
-    }
-
-    #[test]
-    fn the_chunked_maximum_keeps_every_bit() {
-        use rand::{RngExt, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
-        let levels = [0.0, -0.0, 0.25, 0.5, 0.5 + 1e-12, 1.0, -0.5, f64::NAN, f64::INFINITY];
-        let mut cases = 0;
-        for n in (0..40).chain([199, 200, 201, 500, 1000]) {
-            for _ in 0..60 {
-                // Few distinct values (plateaus and ties), random ones, or a triangle.
-                let y: Vec<f64> = match rng.random_range(0..3) {
-                    0 => (0..n).map(|_| levels[rng.random_range(0..levels.len())]).collect(),
-                    1 => (0..n).map(|_| rng.random_range(-0.2..1.0)).collect(),
-                    _ => (0..n).map(|i| 1.0 - (i as f64 / n.max(1) as f64 - 0.5).abs() * 2.0).collect(),
-                };
-                let xs: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 + rng.random_range(0.0..0.01)).collect();
-                for d in [
-                    FlatDefuzzifier::SmallestOfMaximum,
-                    FlatDefuzzifier::LargestOfMaximum,
-                    FlatDefuzzifier::MeanOfMaximum,
-                ] {
-                    let (a, b) = (maximum8(d, &y, &xs), maximum8_reference(d, &y, &xs));
-                    assert_eq!(a.to_bits(), b.to_bits(), "{d:?} of {y:?}");
-                    cases += 1;
-                }
-            }
-        }
-        assert!(cases > 7_000);
     }
 }

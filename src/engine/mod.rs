@@ -1114,14 +1114,10 @@ impl Engine {
             let y = y.clamp(v.min, v.max);
             let grid = v.output.as_ref().expect("outputs have a spec").grid;
             let acc = acc_of(&mut self.var_acc, &mut self.child_acc, target);
-            // A singleton of mass 1 at y.
-            acc.s0 += weight;
-            acc.s1 += weight * y;
+            // A singleton of mass 1 at y (`weight * 1.0` is `weight`, bit for bit).
+            acc.add_moments(weight, (1.0, y), matches!(target, Target::Child { .. }));
             acc.w0 += weight;
             acc.w1 += weight * y;
-            if matches!(target, Target::Child { .. }) {
-                acc.m1 += y;
-            }
             if !acc.samples.is_empty() {
                 acc.samples[grid.nearest(y)] += weight;
             }
@@ -1200,21 +1196,12 @@ fn defuzzify(d: Defuzzifier, grid: Grid, acc: &Acc, default: f64) -> f64 {
             (la * xr + ra * xl) / (la + ra)
         }
         Defuzzifier::MeanOfMaximum | Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
-            let s = &acc.samples;
-            let top = s.iter().copied().fold(0.0, f64::max);
-            if top <= 0.0 {
-                return default;
-            }
-            let at_top = || s.iter().enumerate().filter(|(_, v)| **v == top).map(|(i, _)| grid.point(i));
-            // (a double-ended iterator: `next_back` finds the largest without a full scan)
-            match d {
-                Defuzzifier::SmallestOfMaximum => at_top().next().unwrap_or(default),
-                Defuzzifier::LargestOfMaximum => at_top().next_back().unwrap_or(default),
-                _ => {
-                    let (n, sum) = at_top().fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
-                    sum / n as f64
-                }
-            }
+            let which = match d {
+                Defuzzifier::SmallestOfMaximum => sets::Maximum::Smallest,
+                Defuzzifier::LargestOfMaximum => sets::Maximum::Largest,
+                _ => sets::Maximum::Mean,
+            };
+            sets::of_maximum(which, &acc.samples, |i| grid.point(i)).unwrap_or(default)
         }
     }
 }

@@ -434,3 +434,98 @@ fn walk(
         }
     }
 }
+
+/// Which point of a set's maximum a defuzzifier takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Maximum {
+    Smallest,
+    Largest,
+    Mean,
+}
+
+/// Lanes of the chunked scans in [`of_maximum`].
+const LANES: usize = 8;
+
+/// The smallest, largest or mean abscissa `x(i)` of the samples `y[i]` equal to the largest
+/// sample (the mean summed in index order); `None` when no sample is above 0. The same bits as
+/// a fold with `f64::max` and one filtered pass (`of_maximum_reference` in the tests), in
+/// independent lanes: the maximum of numbers does not depend on their order, nan samples are
+/// skipped by both, and a sample equal to a positive maximum is above 0. Only chunks holding a
+/// maximal sample are walked one by one.
+pub fn of_maximum(which: Maximum, y: &[f64], x: impl Fn(usize) -> f64) -> Option<f64> {
+    let mut lanes = [f64::NEG_INFINITY; LANES];
+    let chunks = y.chunks_exact(LANES);
+    for &m in chunks.remainder() {
+        lanes[0] = if m > lanes[0] { m } else { lanes[0] };
+    }
+    for c in chunks {
+        for (l, &m) in lanes.iter_mut().zip(c) {
+            *l = if m > *l { m } else { *l };
+        }
+    }
+    let top = lanes.iter().fold(f64::NEG_INFINITY, |a, &b| if b > a { b } else { a });
+    // (`top` is never nan: nan samples never win a comparison.)
+    if top <= 0.0 {
+        return None;
+    }
+    // The chunks (by first index) holding a sample equal to `top`, in order.
+    let hits = y.chunks(LANES).enumerate().filter(|(_, c)| c.iter().fold(false, |h, &m| h | (m == top)));
+    let mut at_top = hits
+        .flat_map(|(k, c)| c.iter().enumerate().filter(|(_, m)| **m == top).map(move |(j, _)| k * LANES + j))
+        .map(x);
+    match which {
+        Maximum::Smallest => at_top.next(),
+        Maximum::Largest => at_top.next_back(),
+        Maximum::Mean => {
+            let (count, sum) = at_top.fold((0usize, 0.0), |(c, s), x| (c + 1, s + x));
+            Some(sum / count as f64)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Maximum, of_maximum};
+
+    /// The definition `of_maximum` keeps the bits of (pyfuzzylite 8's, as the flat engine had it;
+    /// the hierarchy engine's folded from 0 instead of −∞, which only differs where no sample is
+    /// above 0).
+    fn of_maximum_reference(which: Maximum, y: &[f64], xs: &[f64]) -> f64 {
+        let top = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let at_top = || y.iter().enumerate().filter(|(_, m)| **m > 0.0 && **m == top).map(|(i, _)| i);
+        match which {
+            Maximum::Smallest => at_top().next().map_or(f64::NAN, |i| xs[i]),
+            Maximum::Largest => at_top().next_back().map_or(f64::NAN, |i| xs[i]),
+            Maximum::Mean => {
+                let (count, sum) = at_top().fold((0usize, 0.0), |(c, s), i| (c + 1, s + xs[i]));
+                if count == 0 { f64::NAN } else { sum / count as f64 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_chunked_maximum_keeps_every_bit() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let levels = [0.0, -0.0, 0.25, 0.5, 0.5 + 1e-12, 1.0, -0.5, f64::NAN, f64::INFINITY];
+        let mut cases = 0;
+        for n in (0..40).chain([199, 200, 201, 500, 1000]) {
+            for _ in 0..60 {
+                // Few distinct values (plateaus and ties), random ones, or a triangle.
+                let y: Vec<f64> = match rng.random_range(0..3) {
+                    0 => (0..n).map(|_| levels[rng.random_range(0..levels.len())]).collect(),
+                    1 => (0..n).map(|_| rng.random_range(-0.2..1.0)).collect(),
+                    _ => (0..n).map(|i| 1.0 - (i as f64 / n.max(1) as f64 - 0.5).abs() * 2.0).collect(),
+                };
+                let xs: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 + rng.random_range(0.0..0.01)).collect();
+                for which in [Maximum::Smallest, Maximum::Largest, Maximum::Mean] {
+                    let a = of_maximum(which, &y, |i| xs[i]).unwrap_or(f64::NAN);
+                    let b = of_maximum_reference(which, &y, &xs);
+                    assert_eq!(a.to_bits(), b.to_bits(), "{which:?} of {y:?}");
+                    cases += 1;
+                }
+            }
+        }
+        assert!(cases > 7_000);
+    }
+}
