@@ -321,5 +321,35 @@ level = "small"
     let json: Value =
         serde_json::from_str(&ok(&fzb(&["experiment", "report", path, "--format", "json"]))).unwrap();
     assert_eq!(json[0]["comparisons"][0]["anova"]["Ok"]["points"], 2, "one point per generation");
+    // What the best rulesets weight: the report's mean over runs is the mean of what
+    // `fzb score --doa` measures on each run's best file and test environments, whose reward
+    // is the one the run recorded.
+    assert!(md.contains("| condition | runs | collision_avoidance | goal_seek |"), "{md}");
+    let weights = &json[0]["weights"];
+    assert_eq!(weights[0]["condition"], "Full");
+    assert_eq!(weights[1]["children"][1]["child"], "goal_seek");
+    let mut seen = [0.0, 0.0];
+    for fold in 0..2 {
+        let run = dir.join("runs").join("tiny-ge").join(format!("full-f{fold}-s1"));
+        let summary: Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+        let best = run.join("best-ca_gs.fzb");
+        let fold = fold.to_string();
+        let args = ["score", best.to_str().unwrap(), "--task", "ca-gs-2d", "--fold", &fold];
+        let scored: Value =
+            serde_json::from_str(&ok(&fzb(
+                &[&args[..], &["--subset", "test", "--doa", "--format", "json"]].concat()
+            )))
+            .unwrap();
+        assert_eq!(scored["mean"], summary["test"], "the best file scores as the run did");
+        for (k, child) in ["collision_avoidance", "goal_seek"].iter().enumerate() {
+            let u = scored["doa"]["behaviors"].as_array().unwrap().iter().find(|u| u["behavior"] == *child);
+            seen[k] += u.unwrap()["mean"].as_f64().unwrap() / 2.0;
+        }
+    }
+    for (k, want) in seen.iter().enumerate() {
+        let got = weights[0]["children"][k]["doa"][0].as_f64().unwrap();
+        assert!((got - want).abs() < 1e-12, "child {k}: report {got}, fzb score {want}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

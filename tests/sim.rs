@@ -356,3 +356,44 @@ fn ca_gs_ra_2d_rewards_the_state_dependent_hierarchy() {
 fn ca_gs_ra_3d_rewards_the_state_dependent_hierarchy() {
     assert_hand_written_beats_constants("ca_gs_ra_3d", "ca-gs-ra-3d");
 }
+
+#[test]
+fn doa_usage_measures_what_each_behavior_is_weighted_and_scores_as_score_does() {
+    // `go` is always weighted FULL; `idle` has no rule giving it a DOA, so it never runs.
+    let src = STRAIGHT.replace("composite top { children go;", "composite top { children go, idle;").replace(
+        "hierarchy straight",
+        "primitive idle { inputs goal_time; outputs steer_speed;
+                rules { if goal_time is ANY then steer_speed is FASTER; } }
+             hierarchy straight",
+    );
+    let p = plan(&src);
+    let task = Task::parse("gs-2d").unwrap();
+    let envs = vec![lone_agent(0.5), lone_agent(1.0)];
+    let scored = sim::doa_usage(&p, task, &envs).unwrap();
+    assert_eq!(scored.episodes, sim::score(&p, task, &envs).unwrap());
+    assert_eq!(scored.decisions, scored.episodes.iter().map(|e| e.steps as u64).sum::<u64>(), "one agent");
+    let by = |name: &str| scored.usage.iter().find(|u| u.behavior == name).unwrap().clone();
+    assert_eq!((by("top").mean, by("top").active), (1.0, 1.0), "the root's DOA is 1");
+    assert_eq!((by("idle").mean, by("idle").active), (0.0, 0.0));
+    // FULL's centroid, the same at every decision.
+    let mut engine = fzb::engine::Engine::new(p.clone().validated().unwrap());
+    engine.eval(&[0.5]).unwrap();
+    let go = p.behaviors.iter().position(|b| b.name == "go").unwrap();
+    assert!(engine.doas()[go] > 0.9);
+    assert!((by("go").mean - engine.doas()[go]).abs() < 1e-12 && by("go").active == 1.0);
+}
+
+#[test]
+fn doa_usage_does_not_depend_on_the_thread_count() {
+    let task = Task::parse("ca-gs-2d").unwrap();
+    let envs = committed_envs("ca-gs-2d", sim::fold_indices(0, sim::Subset::Test));
+    let p = example("ca_gs");
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+    let a = one.install(|| sim::doa_usage(&p, task, &envs).unwrap());
+    let b = many.install(|| sim::doa_usage(&p, task, &envs).unwrap());
+    assert_eq!((a.usage, a.episodes), (b.usage.clone(), b.episodes.clone()));
+    assert_eq!(b.episodes, sim::score(&p, task, &envs).unwrap(), "agent by agent scores as the batch does");
+    // Both children get a DOA that moves with the state: neither 0 nor FULL throughout.
+    assert!(b.usage.iter().skip(1).all(|u| u.mean > 0.1 && u.mean < 0.9), "{:?}", b.usage);
+}

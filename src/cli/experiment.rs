@@ -11,12 +11,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use clap::{Parser, Subcommand, ValueEnum};
 use fzb::experiment::report::{self, Record};
 use fzb::experiment::{Run, Spec, shell_words};
+use fzb::ge::Problem;
 
 use fzb::sim::{Subset, baseline};
 
 use super::diagnostics::{Color, DiagnosticOutput, Format, fail};
-use super::files::{load_envs, load_plan};
-use super::run_dir::{RunSummary, read_run_file};
+use super::files::{Disk, load_envs, load_plan};
+use super::run_dir::{RunKind, RunSummary, read_run_file};
 use super::{Cli, Command};
 
 /// The file a finished run writes last.
@@ -98,6 +99,10 @@ pub struct ReportArgs {
     /// best constant root DOA policy, scored on every fold's test environments).
     #[arg(long)]
     no_baselines: bool,
+    /// Leave out what GE's best-of-run rulesets weight (each child's mean DOA on the run's test
+    /// environments; measuring it reruns every such ruleset there).
+    #[arg(long)]
+    no_weights: bool,
 }
 
 pub fn run(cmd: &ExperimentCommand) -> ExitCode {
@@ -355,8 +360,13 @@ fn sources(arg: &str) -> Result<(Spec, Vec<Planned>), String> {
     Ok((spec, planned))
 }
 
-fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
+/// A finished run's record, and its best-of-run ruleset if it is a GE run.
+fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>), String> {
     let s = RunSummary::read(dir)?;
+    let rules = match &s.run {
+        RunKind::Evolve(e) => Some(e.best_rules.clone()),
+        RunKind::Learn(_) => None,
+    };
     let (file, x, y) = if learns { ("curve.csv", 0, 3) } else { ("generations.csv", 0, 4) };
     let mut curve = Vec::new();
     for (n, line) in read_run_file(dir, file)?.lines().enumerate().skip(1) {
@@ -367,7 +377,7 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
             _ => return Err(format!("`{}` line {}: not a curve row", dir.join(file).display(), n + 1)),
         }
     }
-    Ok(Record {
+    let record = Record {
         condition: run.condition,
         fold: run.fold,
         seed: run.seed,
@@ -376,7 +386,50 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
         seconds: s.seconds,
         cpu_seconds: cpu_seconds(dir),
         curve,
-    })
+        weights: None,
+    };
+    Ok((record, rules))
+}
+
+/// Fills in [`Record::weights`] for the runs of GE at a level: the best-of-run ruleset spliced
+/// into the condition's hierarchy, run on the fold's test environments (`sim::usage`), each
+/// child of the evolved composite with its mean DOA. Warns if a rerun's test reward is not the
+/// one the run recorded (it is the same computation, so it should be bit for bit).
+fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) -> Result<(), String> {
+    for (k, c) in spec.conditions.iter().enumerate() {
+        if c.method != fzb::experiment::Method::Ge || c.monolithic {
+            continue;
+        }
+        let task = super::suggest::task(&c.task)?;
+        let problem =
+            Problem::new(&c.file, &Disk, c.hierarchy.as_deref(), &c.behavior, &c.level, task, None)?;
+        for (r, rules) in records.iter_mut().zip(rules).filter(|(r, _)| r.condition == k) {
+            let Some(rules) = rules else { continue };
+            let plan = problem.plan(&problem.splice(rules)?)?;
+            let composite = plan
+                .behaviors
+                .iter()
+                .position(|b| b.name == c.behavior)
+                .ok_or_else(|| format!("`{}` is not in the compiled hierarchy", c.behavior))?;
+            let test = load_envs(&spec.envs, &task, r.fold, Subset::Test)?;
+            let scored = fzb::sim::doa_usage(&plan, task, &test)?;
+            let mean = fzb::sim::mean_reward(&scored.episodes);
+            if mean != r.test {
+                eprintln!(
+                    "warning: {} fold {} seed {}: its ruleset scores {mean} on test now, the run recorded {}",
+                    c.name, r.fold, r.seed, r.test
+                );
+            }
+            let children = plan.behaviors[composite].children();
+            r.weights = Some(
+                children
+                    .iter()
+                    .map(|&b| (scored.usage[b as usize].behavior.clone(), scored.usage[b as usize].mean))
+                    .collect(),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The CPU seconds `complete.json` recorded for a run, when it has them (older markers do not).
@@ -448,15 +501,22 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
         if let Some(p) = args.permutations {
             spec.permutations = p;
         }
-        let mut records = Vec::new();
+        let (mut records, mut rules) = (Vec::new(), Vec::new());
         let mut missing = 0;
         for Planned { run, dirs } in &runs {
             match dirs.iter().find(|d| d.join(COMPLETE).is_file()) {
-                Some(d) => records.push(record(run, d, spec.learns())?),
+                Some(d) => {
+                    let (record, r) = record(run, d, spec.learns())?;
+                    records.push(record);
+                    rules.push(r);
+                }
                 None => missing += 1,
             }
         }
         eprintln!("{}: {} of {} runs complete", spec.name, records.len(), runs.len());
+        if !args.no_weights {
+            weights(&spec, &mut records, &rules)?;
+        }
         let baselines = if args.no_baselines { Vec::new() } else { baselines(&spec, args.anova_seed)? };
         let r = report::build(&spec, &records, baselines, args.anova_seed);
         if let Some(dir) = &args.svg {

@@ -60,6 +60,10 @@ pub struct ScoreArgs {
     /// How results are printed.
     #[arg(long, value_enum, default_value_t = ResultFormat::Text)]
     format: ResultFormat,
+    /// Also measure which behaviors the hierarchy uses: each behavior's mean DOA over every
+    /// agent's every decision, and the share of decisions it had one above zero.
+    #[arg(long)]
+    doa: bool,
     /// The environment sets' folder.
     #[arg(long, default_value = "data/envs")]
     envs: String,
@@ -231,6 +235,11 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     if run_dir && args.hierarchy.is_some() {
         eprintln!("warning: --hierarchy is ignored for a run directory (its summary names the hierarchy)");
     }
+    if run_dir && args.doa {
+        return fail_usage(
+            "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks",
+        );
+    }
     let subset = args.subset;
     if fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {
         return fail(format!("fold {fold} does not exist: folds are 0 to 9"));
@@ -252,6 +261,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             }
         }
     }
+    let mut usage = None;
     let episodes = if let Some(summary) = &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
         let scored = load_policy(Path::new(&args.file), summary, task).and_then(|(problem, learners)| {
@@ -277,7 +287,15 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             Err(c) => return c,
         };
         super::mismatch::warn(&plan, &task);
-        match sim::score(&plan, task, &envs) {
+        let scored = if args.doa {
+            sim::doa_usage(&plan, task, &envs).map(|s| {
+                usage = Some((s.usage, s.decisions));
+                s.episodes
+            })
+        } else {
+            sim::score(&plan, task, &envs)
+        };
+        match scored {
             Ok(e) => e,
             Err(e) => return fail(e),
         }
@@ -290,7 +308,11 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
                 serde_json::json!({"env": e.env, "reward": e.reward, "steps": e.steps, "outcome": e.outcome.as_str()})
             })
             .collect();
-        println!("{}", serde_json::json!({"task": task.name(), "mean": mean, "environments": rows}));
+        let mut value = serde_json::json!({"task": task.name(), "mean": mean, "environments": rows});
+        if let Some((usage, decisions)) = &usage {
+            value["doa"] = serde_json::json!({"decisions": decisions, "behaviors": usage});
+        }
+        println!("{value}");
         return ExitCode::SUCCESS;
     }
     println!("{:<24} {:>10} {:>6} outcome", "environment", "reward", "steps");
@@ -306,6 +328,12 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         count(sim::Outcome::Collision),
         count(sim::Outcome::Timeout)
     );
+    if let Some((usage, decisions)) = &usage {
+        println!("\n{:<24} {:>8} {:>9}  (over {decisions} decisions)", "behavior", "mean DOA", "DOA > 0");
+        for u in usage {
+            println!("{:<24} {:>8.4} {:>8.1}%", u.behavior, u.mean, 100.0 * u.active);
+        }
+    }
     ExitCode::SUCCESS
 }
 

@@ -12,6 +12,11 @@
 //! points spaced evenly on a log scale (linear for GE) from the latest first snapshot to the
 //! latest last one, taking at each point the curve's latest snapshot at or before it: a run that
 //! stopped earlier keeps its last policy.
+//!
+//! **Weights.** For GE at a level, what each best-of-run ruleset weights (`sim::usage`): every
+//! child of the evolved composite with its mean DOA over the run's test decisions, measured by
+//! the caller and carried in [`Record::weights`]. A child "gets weight" in a run when that mean
+//! is at least [`WEIGHT_FLOOR`] — the seed's reading of its FLOCKING rulesets (§7.2).
 
 use std::collections::BTreeMap;
 
@@ -24,6 +29,9 @@ use crate::stats::{Anova, bonferroni, mean_sd, paired_t_test, randomized_two_way
 
 /// The most snapshots an ANOVA reads per curve.
 pub const ANOVA_POINTS: usize = 50;
+
+/// The mean DOA at which a run counts as giving a child weight (module doc).
+pub const WEIGHT_FLOOR: f64 = 0.01;
 
 /// One finished run.
 #[derive(Clone, Debug)]
@@ -39,6 +47,9 @@ pub struct Record {
     pub cpu_seconds: Option<f64>,
     /// (updates or generation, validation reward), in x order.
     pub curve: Vec<(f64, f64)>,
+    /// GE at a level: each child of the evolved composite and its mean DOA on the test
+    /// environments under the best-of-run ruleset (module doc).
+    pub weights: Option<Vec<(String, f64)>>,
 }
 
 /// A row of reference scores that learned nothing (the hand-written hierarchy, standing still, a
@@ -62,6 +73,23 @@ pub struct ConditionRow {
     pub effective_runs: usize,
     pub effective_median: Option<f64>,
     pub seconds_per_run: f64,
+}
+
+/// What one condition's best-of-run rulesets weight (module doc).
+#[derive(Clone, Debug, Serialize)]
+pub struct WeightRow {
+    pub condition: String,
+    pub runs: usize,
+    pub children: Vec<ChildWeight>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ChildWeight {
+    pub child: String,
+    /// Mean ± sd over runs of the child's mean DOA.
+    pub doa: (f64, f64),
+    /// Runs whose mean DOA for the child is at least [`WEIGHT_FLOOR`].
+    pub weighted_in: usize,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -105,6 +133,7 @@ pub struct Report {
     pub conditions: Vec<ConditionRow>,
     pub comparisons: Vec<ComparisonRow>,
     pub baselines: Vec<Baseline>,
+    pub weights: Vec<WeightRow>,
     /// Wall-clock seconds of the runs, summed.
     pub run_seconds: f64,
     /// CPU seconds of the runs that recorded them, summed, and how many did.
@@ -259,6 +288,29 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
             }
         })
         .collect();
+    let weights = spec
+        .conditions
+        .iter()
+        .enumerate()
+        .filter_map(|(k, c)| {
+            let rs: Vec<&Vec<(String, f64)>> =
+                records.iter().filter(|r| r.condition == k).filter_map(|r| r.weights.as_ref()).collect();
+            let first = rs.first()?;
+            let children = first
+                .iter()
+                .enumerate()
+                .map(|(i, (child, _))| {
+                    let doas: Vec<f64> = rs.iter().filter_map(|w| w.get(i).map(|x| x.1)).collect();
+                    ChildWeight {
+                        child: child.clone(),
+                        doa: mean_sd(&doas),
+                        weighted_in: doas.iter().filter(|&&d| d >= WEIGHT_FLOOR).count(),
+                    }
+                })
+                .collect();
+            Some(WeightRow { condition: c.name.clone(), runs: rs.len(), children })
+        })
+        .collect();
     Report {
         experiment: spec.name.clone(),
         title: spec.title.clone(),
@@ -268,6 +320,7 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         conditions,
         comparisons,
         baselines,
+        weights,
         run_seconds: records.iter().map(|r| r.seconds).sum(),
         cpu_seconds: records.iter().filter_map(|r| r.cpu_seconds).sum(),
         cpu_runs: records.iter().filter(|r| r.cpu_seconds.is_some()).count(),
@@ -358,6 +411,7 @@ pub fn markdown(r: &Report) -> String {
             a.permutations, a.seed, ANOVA_POINTS
         ));
     }
+    s.push_str(&weights_markdown(&r.weights));
     if r.runs > 0 {
         s.push_str(&format!(
             "\nCost: {:.2} CPU-hours over {} of {} runs (CPU time from each run's `complete.json`), {:.2} wall-clock hours summed over all runs.\n",
@@ -366,6 +420,40 @@ pub fn markdown(r: &Report) -> String {
             r.runs,
             r.run_seconds / 3600.0
         ));
+    }
+    s
+}
+
+/// The weights tables: one per set of children (conditions of one hierarchy share a table).
+fn weights_markdown(rows: &[WeightRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut s = format!(
+        "\nWhat the best-of-run rulesets weight: each child's mean DOA over every decision on the run's test environments (mean ± sd over runs), and in how many runs it is at least {WEIGHT_FLOOR}:\n"
+    );
+    let mut groups: Vec<(Vec<&str>, Vec<&WeightRow>)> = Vec::new();
+    for row in rows {
+        let names: Vec<&str> = row.children.iter().map(|c| c.child.as_str()).collect();
+        match groups.iter_mut().find(|(n, _)| *n == names) {
+            Some((_, g)) => g.push(row),
+            None => groups.push((names, vec![row])),
+        }
+    }
+    for (names, group) in groups {
+        s.push_str(&format!(
+            "\n| condition | runs | {} |\n| --- | --- |{}\n",
+            names.join(" | "),
+            " --- |".repeat(names.len())
+        ));
+        for row in group {
+            let cells: Vec<String> = row
+                .children
+                .iter()
+                .map(|c| format!("{:.2} ± {:.2} ({}/{})", c.doa.0, c.doa.1, c.weighted_in, row.runs))
+                .collect();
+            s.push_str(&format!("| {} | {} | {} |\n", row.condition, row.runs, cells.join(" | ")));
+        }
     }
     s
 }

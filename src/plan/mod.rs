@@ -260,6 +260,19 @@ pub struct Behavior {
     pub parents: Vec<u32>,
 }
 
+impl Behavior {
+    /// The behaviors it weights (a composite's children, in ruleset order; none for a primitive).
+    pub fn children(&self) -> Vec<u32> {
+        self.targets
+            .iter()
+            .filter_map(|t| match t {
+                Target::Child { behavior } => Some(*behavior),
+                Target::Output { .. } => None,
+            })
+            .collect()
+    }
+}
+
 /// What a ruleset assigns: slot `i` of a ruleset is `targets[i]` of its owner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "target", rename_all = "snake_case")]

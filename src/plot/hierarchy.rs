@@ -14,7 +14,7 @@
 use std::fmt::Write;
 
 use crate::engine::Engine;
-use crate::plan::{Behavior, BehaviorKind, Plan, Target};
+use crate::plan::{Behavior, BehaviorKind, Plan};
 
 /// The DOAs and priorities of one evaluation, to annotate the picture with.
 #[derive(Clone, Debug, PartialEq)]
@@ -258,17 +258,6 @@ pub fn level_of(b: &Behavior) -> Option<&str> {
     }
 }
 
-/// A behavior's children, in its ruleset's slot order (none for a primitive).
-pub fn children_of(b: &Behavior) -> Vec<u32> {
-    b.targets
-        .iter()
-        .filter_map(|t| match t {
-            Target::Child { behavior } => Some(*behavior),
-            Target::Output { .. } => None,
-        })
-        .collect()
-}
-
 /// The behaviors as nodes: children (ruleset order), parents, and rows — a composite on the row
 /// of its longest path from the root, every primitive on the bottom row.
 fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
@@ -279,7 +268,7 @@ fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
         .iter()
         .map(|b| {
             let level = level_of(b).map(str::to_string);
-            let children = children_of(b).into_iter().map(|c| c as usize).collect();
+            let children = b.children().into_iter().map(|c| c as usize).collect();
             let lines = [b.name.len() as f64 * 1.08, level.as_ref().map_or(9.0, |l| 6.0 + l.len() as f64)];
             let width = (lines[0].max(lines[1]) * CHAR + 24.0).max(least);
             Node {

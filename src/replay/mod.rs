@@ -4,23 +4,20 @@
 //! and a play button, each behavior's DOA and each priority over time as bars and lines (and in
 //! `fzb plot`'s picture of the hierarchy), and the sensor values of the selected agent.
 //!
-//! [`record`] runs the one episode loop (`sim::run_episode_with`) with a [`Step`] hook that
-//! copies the engine's DOAs and priorities after every decision, so a recorded episode is the
-//! episode `fzb simulate` scores (same steps, same reward). [`page`] writes the recording as
+//! [`record`] runs the one episode loop (`sim::run_observed`), copying the engine's DOAs and
+//! priorities after every decision, so a recorded episode is the episode `fzb simulate` scores
+//! (same steps, same reward). [`page`] writes the recording as
 //! JSON into `page.html` (numbers to 4 significant digits, positions to 0.01 units). Step `t`
 //! of the page is row `t` of `fzb simulate --trace`: the positions after step `t`, and the
 //! sensors, DOAs and commands of the decision that led there (step 0 is the start, before any
 //! decision). The page honours `#step=N&agent=K` through the same function the slider calls.
 
-use std::cell::RefCell;
-use std::ops::ControlFlow;
-
 use serde_json::{Value, json};
 
 use crate::plan::Plan;
-use crate::plot::{Evaluation, children_of, hierarchy_svg, level_of};
+use crate::plot::{Evaluation, hierarchy_svg, level_of};
 use crate::sim::wiring::{MOTORS, sensor_index};
-use crate::sim::{self, Actor, Controller, Environment, Episode, Sensors, Step, Task, TraceRow};
+use crate::sim::{self, Controller, Environment, Episode, Task, TraceRow};
 
 const TEMPLATE: &str = include_str!("page.html");
 
@@ -39,47 +36,16 @@ pub struct Recording {
     pub priorities: Vec<f64>,
 }
 
-/// The actor: the controller, shared with the hook that reads its engine after each decision.
-struct Shared<'a>(&'a RefCell<Controller>);
-
-impl Actor for Shared<'_> {
-    fn act(&mut self, _agent: usize, sensors: &Sensors) -> Result<[f64; 3], String> {
-        self.0.borrow_mut().act(sensors)
-    }
-}
-
-/// The recording hook: after each decision, the engine's DOAs and priorities.
-struct Recorder<'a> {
-    controller: &'a RefCell<Controller>,
-    doas: Vec<f64>,
-    priorities: Vec<f64>,
-}
-
-impl Step for Recorder<'_> {
-    fn decided(&mut self, _agent: usize) -> ControlFlow<()> {
-        let mut c = self.controller.borrow_mut();
-        let engine = c.engine();
-        self.doas.extend_from_slice(engine.doas());
-        self.priorities.extend_from_slice(engine.priorities());
-        ControlFlow::Continue(())
-    }
-}
-
 /// Runs `plan` on `task` in `env` and records the episode.
 pub fn record(plan: &Plan, task: Task, env: &Environment) -> Result<Recording, String> {
-    let controller = RefCell::new(Controller::new(plan.clone())?);
-    let mut hook = Recorder { controller: &controller, doas: Vec::new(), priorities: Vec::new() };
+    let mut controller = Controller::new(plan.clone())?;
+    let (mut doas, mut priorities) = (Vec::new(), Vec::new());
     let mut trace = Vec::new();
-    let episode = sim::run_episode_with(&mut Shared(&controller), task, env, Some(&mut trace), &mut hook)?;
-    Ok(Recording {
-        task,
-        env: env.clone(),
-        plan: plan.clone(),
-        episode,
-        trace,
-        doas: hook.doas,
-        priorities: hook.priorities,
-    })
+    let episode = sim::run_observed(&mut controller, task, env, Some(&mut trace), &mut |engine| {
+        doas.extend_from_slice(engine.doas());
+        priorities.extend_from_slice(engine.priorities());
+    })?;
+    Ok(Recording { task, env: env.clone(), plan: plan.clone(), episode, trace, doas, priorities })
 }
 
 /// `v` to 4 significant digits (`null` when not finite), an integer when it is one.
@@ -114,7 +80,7 @@ pub fn data(rec: &Recording, title: &str) -> Value {
         .behaviors
         .iter()
         .map(|b| {
-            let (level, children) = (level_of(b), children_of(b));
+            let (level, children) = (level_of(b), b.children());
             json!({
                 "name": b.name, "level": level, "children": children, "parents": b.parents,
                 "threshold": b.threshold, "priority": b.priority.is_some(),

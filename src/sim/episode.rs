@@ -2,8 +2,11 @@
 //! commands, then the world moves; a [`Step`] hook sees every decision and every step's reward.
 //! Scoring uses [`NoStep`] (it does nothing); RL's hook hands rewards to its learners and stops
 //! an episode when the update budget runs out. A [`Controller`] is the actor of a plain plan: it
-//! decides for the whole team at once with [`Engine::eval_batch`]. Nothing is allocated per step.
+//! decides for the whole team at once with [`Engine::eval_batch`]; [`run_observed`] has it decide
+//! agent by agent instead, so an observer can read the engine (DOAs, priorities) after each
+//! decision. Nothing is allocated per step.
 
+use std::cell::RefCell;
 use std::ops::ControlFlow;
 
 use super::constants;
@@ -214,6 +217,37 @@ pub fn run_episode_with(
         }
     }
     Ok(episode(total, steps, outcome))
+}
+
+/// [`run_episode`] deciding agent by agent (the same commands as the team's batch), with
+/// `observe` reading the engine after every decision: its DOAs and priorities are that agent's.
+pub fn run_observed(
+    controller: &mut Controller,
+    task: Task,
+    env: &Environment,
+    trace: Option<&mut Vec<TraceRow>>,
+    observe: &mut dyn FnMut(&Engine),
+) -> Result<Episode, String> {
+    /// The actor: the controller, shared with the hook that reads its engine.
+    struct OneByOne<'a, 'c>(&'a RefCell<&'c mut Controller>);
+    impl Actor for OneByOne<'_, '_> {
+        fn act(&mut self, _agent: usize, sensors: &Sensors) -> Result<[f64; 3], String> {
+            self.0.borrow_mut().act(sensors)
+        }
+    }
+    struct Observer<'a, 'c, 'o> {
+        controller: &'a RefCell<&'c mut Controller>,
+        observe: &'o mut dyn FnMut(&Engine),
+    }
+    impl Step for Observer<'_, '_, '_> {
+        fn decided(&mut self, _agent: usize) -> ControlFlow<()> {
+            (self.observe)(self.controller.borrow_mut().engine());
+            ControlFlow::Continue(())
+        }
+    }
+    let controller = RefCell::new(controller);
+    let mut hook = Observer { controller: &controller, observe };
+    run_episode_with(&mut OneByOne(&controller), task, env, trace, &mut hook)
 }
 
 fn record(

@@ -11,6 +11,7 @@ pub mod env;
 pub mod episode;
 pub mod svg;
 pub mod task;
+pub mod usage;
 pub mod wiring;
 pub mod world;
 
@@ -18,8 +19,11 @@ use rayon::prelude::*;
 
 use crate::plan::Plan;
 pub use env::{Environment, Subset, fold_indices, generate};
-pub use episode::{Actor, Controller, Episode, NoStep, Step, TraceRow, run_episode, run_episode_with};
+pub use episode::{
+    Actor, Controller, Episode, NoStep, Step, TraceRow, run_episode, run_episode_with, run_observed,
+};
 pub use task::{Dim, PrimitiveTask, Task, TaskKind};
+pub use usage::{Usage, doa_usage};
 pub use wiring::{SENSOR_COUNT, SENSOR_NAMES, SENSORS, Sensors, Wiring};
 pub use world::{Outcome, World};
 

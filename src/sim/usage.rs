@@ -1,0 +1,78 @@
+//! Which behaviors a hierarchy actually uses on a task: each behavior's DOA over every decision
+//! of every agent in every episode — its mean, and the share of decisions in which it was above
+//! zero. The seed judged its evolved rulesets this way (§7.2: the FLOCKING rulesets gave "only
+//! ALIGNMENT a non-zero weight", the FLOCKING-CA-GS ones only the CA-GS composite); `fzb score
+//! --doa` and `fzb experiment report` measure it instead of reading rules by eye.
+//!
+//! The DOA is the one the engine runs a behavior at (after modulation: `Engine::doas`), read
+//! after each agent's decision through [`super::run_observed`]. Episodes run in parallel; each
+//! one's sums are added in environment order, so the numbers do not depend on the thread count.
+
+use rayon::prelude::*;
+
+use super::env::Environment;
+use super::episode::{Controller, Episode, run_observed};
+use super::task::Task;
+use crate::plan::Plan;
+
+/// One behavior's DOA over a set of episodes.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Usage {
+    pub behavior: String,
+    /// Mean DOA over every decision.
+    pub mean: f64,
+    /// Share of decisions with a DOA above zero.
+    pub active: f64,
+}
+
+/// The episodes of `plan` on `envs`, in order, and every behavior's [`Usage`] over them (plan
+/// order; the root's DOA is always 1). `decisions` counts agent decisions.
+#[derive(Clone, Debug)]
+pub struct Scored {
+    pub episodes: Vec<Episode>,
+    pub usage: Vec<Usage>,
+    pub decisions: u64,
+}
+
+/// Scores `plan` on `envs` and measures its behaviors' DOAs (module doc).
+pub fn doa_usage(plan: &Plan, task: Task, envs: &[Environment]) -> Result<Scored, String> {
+    Controller::new(plan.clone())?;
+    let n = plan.behaviors.len();
+    let runs: Vec<(Episode, Vec<f64>, Vec<u64>, u64)> = envs
+        .par_iter()
+        .map(|env| {
+            let mut controller = Controller::new(plan.clone())?;
+            let (mut sum, mut active, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+            let episode = run_observed(&mut controller, task, env, None, &mut |engine| {
+                decisions += 1;
+                for (b, &d) in engine.doas().iter().enumerate() {
+                    sum[b] += d;
+                    active[b] += u64::from(d > 0.0);
+                }
+            })?;
+            Ok((episode, sum, active, decisions))
+        })
+        .collect::<Result<_, String>>()?;
+    let (mut sum, mut active, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+    let mut episodes = Vec::with_capacity(runs.len());
+    for (episode, s, a, d) in runs {
+        episodes.push(episode);
+        decisions += d;
+        for b in 0..n {
+            sum[b] += s[b];
+            active[b] += a[b];
+        }
+    }
+    let per = |x: f64| if decisions == 0 { 0.0 } else { x / decisions as f64 };
+    let usage = plan
+        .behaviors
+        .iter()
+        .enumerate()
+        .map(|(b, beh)| Usage {
+            behavior: beh.name.clone(),
+            mean: per(sum[b]),
+            active: per(active[b] as f64),
+        })
+        .collect();
+    Ok(Scored { episodes, usage, decisions })
+}
