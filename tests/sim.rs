@@ -359,13 +359,23 @@ fn ca_gs_ra_3d_rewards_the_state_dependent_hierarchy() {
 
 #[test]
 fn doa_usage_measures_what_each_behavior_is_weighted_and_scores_as_score_does() {
-    // `go` is always weighted FULL; `idle` has no rule giving it a DOA, so it never runs.
-    let src = STRAIGHT.replace("composite top { children go;", "composite top { children go, idle;").replace(
-        "hierarchy straight",
-        "primitive idle { inputs goal_time; outputs steer_speed;
+    // `go` is always weighted FULL; `faint` always LOW, below the threshold, so it never runs;
+    // `idle` has no rule giving it a DOA.
+    let src = STRAIGHT
+        .replace(
+            "output doa in [0, 1] { FULL = right_shoulder(0.9, 1); }",
+            "output doa in [0, 1] { FULL = right_shoulder(0.9, 1); LOW = triangle(0, 0.05, 0.1); }",
+        )
+        .replace("composite top { children go;", "composite top { children go, faint, idle;")
+        .replace("then go is FULL;", "then go is FULL and faint is LOW;")
+        .replace(
+            "hierarchy straight { root top; }",
+            "primitive faint { inputs goal_time; outputs steer_speed;
                 rules { if goal_time is ANY then steer_speed is FASTER; } }
-             hierarchy straight",
-    );
+             primitive idle { inputs goal_time; outputs steer_speed;
+                rules { if goal_time is ANY then steer_speed is FASTER; } }
+             hierarchy straight { root top; threshold 0.1; }",
+        );
     let p = plan(&src);
     let task = Task::parse("gs-2d").unwrap();
     let envs = vec![lone_agent(0.5), lone_agent(1.0)];
@@ -373,14 +383,15 @@ fn doa_usage_measures_what_each_behavior_is_weighted_and_scores_as_score_does() 
     assert_eq!(scored.episodes, sim::score(&p, task, &envs).unwrap());
     assert_eq!(scored.decisions, scored.episodes.iter().map(|e| e.steps as u64).sum::<u64>(), "one agent");
     let by = |name: &str| scored.usage.iter().find(|u| u.behavior == name).unwrap().clone();
-    assert_eq!((by("top").mean, by("top").active), (1.0, 1.0), "the root's DOA is 1");
-    assert_eq!((by("idle").mean, by("idle").active), (0.0, 0.0));
-    // FULL's centroid, the same at every decision.
+    assert_eq!((by("top").mean, by("top").ran), (1.0, 1.0), "the root's DOA is 1");
+    assert_eq!((by("idle").mean, by("idle").ran), (0.0, 0.0));
+    // The engine's DOAs, the same at every decision: FULL's centroid, LOW's below the threshold.
     let mut engine = fzb::engine::Engine::new(p.clone().validated().unwrap());
     engine.eval(&[0.5]).unwrap();
-    let go = p.behaviors.iter().position(|b| b.name == "go").unwrap();
-    assert!(engine.doas()[go] > 0.9);
-    assert!((by("go").mean - engine.doas()[go]).abs() < 1e-12 && by("go").active == 1.0);
+    let doa = |name: &str| engine.doas()[p.behaviors.iter().position(|b| b.name == name).unwrap()];
+    assert!(doa("go") > 0.9 && doa("faint") > 0.0 && doa("faint") < 0.1);
+    assert!((by("go").mean - doa("go")).abs() < 1e-12 && by("go").ran == 1.0);
+    assert!((by("faint").mean - doa("faint")).abs() < 1e-12 && by("faint").ran == 0.0, "below its threshold");
 }
 
 #[test]
@@ -395,5 +406,5 @@ fn doa_usage_does_not_depend_on_the_thread_count() {
     assert_eq!((a.usage, a.episodes), (b.usage.clone(), b.episodes.clone()));
     assert_eq!(b.episodes, sim::score(&p, task, &envs).unwrap(), "agent by agent scores as the batch does");
     // Both children get a DOA that moves with the state: neither 0 nor FULL throughout.
-    assert!(b.usage.iter().skip(1).all(|u| u.mean > 0.1 && u.mean < 0.9), "{:?}", b.usage);
+    assert!(b.usage.iter().skip(1).all(|u| u.mean > 0.1 && u.mean < 0.9 && u.ran > 0.5), "{:?}", b.usage);
 }

@@ -393,7 +393,7 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>
 
 /// Fills in [`Record::weights`] for the runs of GE at a level: the best-of-run ruleset spliced
 /// into the condition's hierarchy, run on the fold's test environments (`sim::usage`), each
-/// child of the evolved composite with its mean DOA. Warns if a rerun's test reward is not the
+/// child of the evolved composite with its mean DOA and the share of decisions it ran in. Warns if a rerun's test reward is not the
 /// one the run recorded (it is the same computation, so it should be bit for bit).
 fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) -> Result<(), String> {
     for (k, c) in spec.conditions.iter().enumerate() {
@@ -424,7 +424,10 @@ fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) -> Res
             r.weights = Some(
                 children
                     .iter()
-                    .map(|&b| (scored.usage[b as usize].behavior.clone(), scored.usage[b as usize].mean))
+                    .map(|&b| {
+                        let u = &scored.usage[b as usize];
+                        report::ChildUse { child: u.behavior.clone(), doa: u.mean, ran: u.ran }
+                    })
                     .collect(),
             );
         }

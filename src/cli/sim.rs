@@ -61,7 +61,8 @@ pub struct ScoreArgs {
     #[arg(long, value_enum, default_value_t = ResultFormat::Text)]
     format: ResultFormat,
     /// Also measure which behaviors the hierarchy uses: each behavior's mean DOA over every
-    /// agent's every decision, and the share of decisions it had one above zero.
+    /// agent's every decision, and the share of decisions in which it ran (a DOA above zero and
+    /// not below its threshold).
     #[arg(long)]
     doa: bool,
     /// The environment sets' folder.
@@ -329,9 +330,9 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         count(sim::Outcome::Timeout)
     );
     if let Some((usage, decisions)) = &usage {
-        println!("\n{:<24} {:>8} {:>9}  (over {decisions} decisions)", "behavior", "mean DOA", "DOA > 0");
+        println!("\n{:<24} {:>8} {:>9}  (over {decisions} decisions)", "behavior", "mean DOA", "ran");
         for u in usage {
-            println!("{:<24} {:>8.4} {:>8.1}%", u.behavior, u.mean, 100.0 * u.active);
+            println!("{:<24} {:>8.4} {:>8.1}%", u.behavior, u.mean, 100.0 * u.ran);
         }
     }
     ExitCode::SUCCESS

@@ -777,7 +777,7 @@ impl Engine {
             }
             let beh = &self.plan.behaviors[b];
             let weight = self.doa[b];
-            if weight <= 0.0 || weight < beh.threshold {
+            if !beh.runs_at(weight) {
                 continue;
             }
             if self.policies[b].is_some() {

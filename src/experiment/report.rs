@@ -14,9 +14,11 @@
 //! stopped earlier keeps its last policy.
 //!
 //! **Weights.** For GE at a level, what each best-of-run ruleset weights (`sim::usage`): every
-//! child of the evolved composite with its mean DOA over the run's test decisions, measured by
-//! the caller and carried in [`Record::weights`]. A child "gets weight" in a run when that mean
-//! is at least [`WEIGHT_FLOOR`] — the seed's reading of its FLOCKING rulesets (§7.2).
+//! child of the evolved composite with its mean DOA over the run's test decisions and the share
+//! of them in which it ran (not below its threshold), measured by the caller and carried in
+//! [`Record::weights`]. A child "gets weight" in a run when it ran in at least [`WEIGHT_FLOOR`]
+//! of the decisions — the seed's "non-zero weight" in its reading of its FLOCKING rulesets
+//! (§7.3.2).
 
 use std::collections::BTreeMap;
 
@@ -30,7 +32,7 @@ use crate::stats::{Anova, bonferroni, mean_sd, paired_t_test, randomized_two_way
 /// The most snapshots an ANOVA reads per curve.
 pub const ANOVA_POINTS: usize = 50;
 
-/// The mean DOA at which a run counts as giving a child weight (module doc).
+/// The share of decisions a child must run in for a run to count as weighting it (module doc).
 pub const WEIGHT_FLOOR: f64 = 0.01;
 
 /// One finished run.
@@ -47,9 +49,9 @@ pub struct Record {
     pub cpu_seconds: Option<f64>,
     /// (updates or generation, validation reward), in x order.
     pub curve: Vec<(f64, f64)>,
-    /// GE at a level: each child of the evolved composite and its mean DOA on the test
-    /// environments under the best-of-run ruleset (module doc).
-    pub weights: Option<Vec<(String, f64)>>,
+    /// GE at a level: each child of the evolved composite under the best-of-run ruleset on the
+    /// test environments (module doc).
+    pub weights: Option<Vec<ChildUse>>,
 }
 
 /// A row of reference scores that learned nothing (the hand-written hierarchy, standing still, a
@@ -75,6 +77,14 @@ pub struct ConditionRow {
     pub seconds_per_run: f64,
 }
 
+/// One child of an evolved composite in one run: its mean DOA and the share of decisions it ran.
+#[derive(Clone, Debug)]
+pub struct ChildUse {
+    pub child: String,
+    pub doa: f64,
+    pub ran: f64,
+}
+
 /// What one condition's best-of-run rulesets weight (module doc).
 #[derive(Clone, Debug, Serialize)]
 pub struct WeightRow {
@@ -88,7 +98,9 @@ pub struct ChildWeight {
     pub child: String,
     /// Mean ± sd over runs of the child's mean DOA.
     pub doa: (f64, f64),
-    /// Runs whose mean DOA for the child is at least [`WEIGHT_FLOOR`].
+    /// Mean ± sd over runs of the share of decisions it ran in.
+    pub ran: (f64, f64),
+    /// Runs in which it ran in at least [`WEIGHT_FLOOR`] of the decisions.
     pub weighted_in: usize,
 }
 
@@ -293,18 +305,20 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         .iter()
         .enumerate()
         .filter_map(|(k, c)| {
-            let rs: Vec<&Vec<(String, f64)>> =
+            let rs: Vec<&Vec<ChildUse>> =
                 records.iter().filter(|r| r.condition == k).filter_map(|r| r.weights.as_ref()).collect();
             let first = rs.first()?;
             let children = first
                 .iter()
                 .enumerate()
-                .map(|(i, (child, _))| {
-                    let doas: Vec<f64> = rs.iter().filter_map(|w| w.get(i).map(|x| x.1)).collect();
+                .map(|(i, c)| {
+                    let of = |f: fn(&ChildUse) -> f64| rs.iter().filter_map(|w| w.get(i).map(f)).collect();
+                    let (doas, ran): (Vec<f64>, Vec<f64>) = (of(|u| u.doa), of(|u| u.ran));
                     ChildWeight {
-                        child: child.clone(),
+                        child: c.child.clone(),
                         doa: mean_sd(&doas),
-                        weighted_in: doas.iter().filter(|&&d| d >= WEIGHT_FLOOR).count(),
+                        ran: mean_sd(&ran),
+                        weighted_in: ran.iter().filter(|&&x| x >= WEIGHT_FLOOR).count(),
                     }
                 })
                 .collect();
@@ -430,7 +444,8 @@ fn weights_markdown(rows: &[WeightRow]) -> String {
         return String::new();
     }
     let mut s = format!(
-        "\nWhat the best-of-run rulesets weight: each child's mean DOA over every decision on the run's test environments (mean ± sd over runs), and in how many runs it is at least {WEIGHT_FLOOR}:\n"
+        "\nWhat the best-of-run rulesets weight, on each run's test environments: each child's mean DOA over every decision (mean ± sd over runs) · the share of decisions it ran in (not below its threshold; mean over runs) · the runs in which it ran in at least {} % of them:\n",
+        100.0 * WEIGHT_FLOOR
     );
     let mut groups: Vec<(Vec<&str>, Vec<&WeightRow>)> = Vec::new();
     for row in rows {
@@ -450,7 +465,16 @@ fn weights_markdown(rows: &[WeightRow]) -> String {
             let cells: Vec<String> = row
                 .children
                 .iter()
-                .map(|c| format!("{:.2} ± {:.2} ({}/{})", c.doa.0, c.doa.1, c.weighted_in, row.runs))
+                .map(|c| {
+                    format!(
+                        "{:.2} ± {:.2} · {:.0} % · {}/{}",
+                        c.doa.0,
+                        c.doa.1,
+                        100.0 * c.ran.0,
+                        c.weighted_in,
+                        row.runs
+                    )
+                })
                 .collect();
             s.push_str(&format!("| {} | {} | {} |\n", row.condition, row.runs, cells.join(" | ")));
         }

@@ -261,6 +261,12 @@ pub struct Behavior {
 }
 
 impl Behavior {
+    /// Whether the engine runs it at final DOA `doa`: given one, and not below its threshold
+    /// (seed §3.4).
+    pub fn runs_at(&self, doa: f64) -> bool {
+        doa > 0.0 && doa >= self.threshold
+    }
+
     /// The behaviors it weights (a composite's children, in ruleset order; none for a primitive).
     pub fn children(&self) -> Vec<u32> {
         self.targets

@@ -1,6 +1,6 @@
 //! Which behaviors a hierarchy actually uses on a task: each behavior's DOA over every decision
-//! of every agent in every episode — its mean, and the share of decisions in which it was above
-//! zero. The seed judged its evolved rulesets this way (§7.2: the FLOCKING rulesets gave "only
+//! of every agent in every episode — its mean, and the share of decisions in which it ran (a DOA
+//! above zero and not below its threshold: `plan::Behavior::runs_at`, the engine's own test). The seed judged its evolved rulesets this way (§7.2: the FLOCKING rulesets gave "only
 //! ALIGNMENT a non-zero weight", the FLOCKING-CA-GS ones only the CA-GS composite); `fzb score
 //! --doa` and `fzb experiment report` measure it instead of reading rules by eye.
 //!
@@ -21,8 +21,8 @@ pub struct Usage {
     pub behavior: String,
     /// Mean DOA over every decision.
     pub mean: f64,
-    /// Share of decisions with a DOA above zero.
-    pub active: f64,
+    /// Share of decisions in which it ran.
+    pub ran: f64,
 }
 
 /// The episodes of `plan` on `envs`, in order, and every behavior's [`Usage`] over them (plan
@@ -42,25 +42,25 @@ pub fn doa_usage(plan: &Plan, task: Task, envs: &[Environment]) -> Result<Scored
         .par_iter()
         .map(|env| {
             let mut controller = Controller::new(plan.clone())?;
-            let (mut sum, mut active, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+            let (mut sum, mut ran, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
             let episode = run_observed(&mut controller, task, env, None, &mut |engine| {
                 decisions += 1;
-                for (b, &d) in engine.doas().iter().enumerate() {
+                for ((b, &d), beh) in engine.doas().iter().enumerate().zip(&plan.behaviors) {
                     sum[b] += d;
-                    active[b] += u64::from(d > 0.0);
+                    ran[b] += u64::from(beh.runs_at(d));
                 }
             })?;
-            Ok((episode, sum, active, decisions))
+            Ok((episode, sum, ran, decisions))
         })
         .collect::<Result<_, String>>()?;
-    let (mut sum, mut active, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+    let (mut sum, mut ran, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
     let mut episodes = Vec::with_capacity(runs.len());
     for (episode, s, a, d) in runs {
         episodes.push(episode);
         decisions += d;
         for b in 0..n {
             sum[b] += s[b];
-            active[b] += a[b];
+            ran[b] += a[b];
         }
     }
     let per = |x: f64| if decisions == 0 { 0.0 } else { x / decisions as f64 };
@@ -68,11 +68,7 @@ pub fn doa_usage(plan: &Plan, task: Task, envs: &[Environment]) -> Result<Scored
         .behaviors
         .iter()
         .enumerate()
-        .map(|(b, beh)| Usage {
-            behavior: beh.name.clone(),
-            mean: per(sum[b]),
-            active: per(active[b] as f64),
-        })
+        .map(|(b, beh)| Usage { behavior: beh.name.clone(), mean: per(sum[b]), ran: per(ran[b] as f64) })
         .collect();
     Ok(Scored { episodes, usage, decisions })
 }
