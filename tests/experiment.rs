@@ -318,8 +318,10 @@ level = "small"
     assert!(md.contains("| Full | 2 |") && md.contains("| Small | 2 |"), "{md}");
     assert!(md.contains("seed (table C.7)") && md.contains("49.7 ± 4.5") && md.contains("| 0.12 |"), "{md}");
     assert!(md.contains("B = generations"), "{md}");
-    let json: Value =
-        serde_json::from_str(&ok(&fzb(&["experiment", "report", path, "--format", "json"]))).unwrap();
+    let report = fzb(&["experiment", "report", path, "--format", "json"]);
+    let stderr = String::from_utf8_lossy(&report.stderr);
+    assert!(!stderr.contains("warning"), "every rerun scores as its run did: {stderr}");
+    let json: Value = serde_json::from_str(&ok(&report)).unwrap();
     assert_eq!(json[0]["comparisons"][0]["anova"]["Ok"]["points"], 2, "one point per generation");
     // What the best rulesets weight: the report's mean over runs is the mean of what
     // `fzb score --doa` measures on each run's best file and test environments, whose reward

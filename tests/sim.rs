@@ -404,7 +404,23 @@ fn doa_usage_does_not_depend_on_the_thread_count() {
     let a = one.install(|| sim::doa_usage(&p, task, &envs).unwrap());
     let b = many.install(|| sim::doa_usage(&p, task, &envs).unwrap());
     assert_eq!((a.usage, a.episodes), (b.usage.clone(), b.episodes.clone()));
-    assert_eq!(b.episodes, sim::score(&p, task, &envs).unwrap(), "agent by agent scores as the batch does");
+    assert_eq!(b.episodes, sim::score(&p, task, &envs).unwrap());
     // Both children get a DOA that moves with the state: neither 0 nor FULL throughout.
     assert!(b.usage.iter().skip(1).all(|u| u.mean > 0.1 && u.mean < 0.9 && u.ran > 0.5), "{:?}", b.usage);
+}
+
+#[test]
+fn doa_usage_of_a_team_decides_agent_by_agent_as_the_batch_does() {
+    let task = Task::parse("flocking-2d").unwrap();
+    let envs = committed_envs("flocking-2d", sim::fold_indices(0, sim::Subset::Test));
+    let p = example("flocking");
+    let scored = sim::doa_usage(&p, task, &envs).unwrap();
+    assert_eq!(
+        scored.episodes,
+        sim::score(&p, task, &envs).unwrap(),
+        "agent by agent scores as the batch does"
+    );
+    let decisions: u64 =
+        scored.episodes.iter().zip(&envs).map(|(e, env)| (e.steps * env.agents.len()) as u64).sum();
+    assert_eq!(scored.decisions, decisions, "every agent's every decision");
 }

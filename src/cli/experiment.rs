@@ -4,6 +4,8 @@
 //! its own directory, `complete.json` written last, `--skip-completed` to pick a killed campaign
 //! up where it stopped; and the report of the finished runs in the seed's table layout.
 
+use std::collections::BTreeMap;
+use std::collections::btree_map::Entry;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -393,46 +395,64 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>
 
 /// Fills in [`Record::weights`] for the runs of GE at a level: the best-of-run ruleset spliced
 /// into the condition's hierarchy, run on the fold's test environments (`sim::usage`), each
-/// child of the evolved composite with its mean DOA and the share of decisions it ran in. Warns if a rerun's test reward is not the
-/// one the run recorded (it is the same computation, so it should be bit for bit).
-fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) -> Result<(), String> {
+/// child of the evolved composite with its mean DOA and the share of decisions it ran in. Warns
+/// if a rerun's test reward is not the one the run recorded (it is the same computation, so it
+/// should be bit for bit). A condition or run that cannot be rerun (its file changed since, say)
+/// is left out of the weights table with a warning; the rest of the report does not need it.
+fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) {
     for (k, c) in spec.conditions.iter().enumerate() {
         if c.method != fzb::experiment::Method::Ge || c.monolithic {
             continue;
         }
-        let task = super::suggest::task(&c.task)?;
-        let problem =
-            Problem::new(&c.file, &Disk, c.hierarchy.as_deref(), &c.behavior, &c.level, task, None)?;
+        let problem = super::suggest::task(&c.task).and_then(|task| {
+            Problem::new(&c.file, &Disk, c.hierarchy.as_deref(), &c.behavior, &c.level, task, None)
+        });
+        let problem = match problem {
+            Ok(p) => p,
+            Err(e) => {
+                eprintln!("warning: {}: no weights ({e})", c.name);
+                continue;
+            }
+        };
+        let mut test_of_fold = BTreeMap::new();
         for (r, rules) in records.iter_mut().zip(rules).filter(|(r, _)| r.condition == k) {
             let Some(rules) = rules else { continue };
-            let plan = problem.plan(&problem.splice(rules)?)?;
-            let composite = plan
-                .behaviors
-                .iter()
-                .position(|b| b.name == c.behavior)
-                .ok_or_else(|| format!("`{}` is not in the compiled hierarchy", c.behavior))?;
-            let test = load_envs(&spec.envs, &task, r.fold, Subset::Test)?;
-            let scored = fzb::sim::doa_usage(&plan, task, &test)?;
-            let mean = fzb::sim::mean_reward(&scored.episodes);
-            if mean != r.test {
-                eprintln!(
-                    "warning: {} fold {} seed {}: its ruleset scores {mean} on test now, the run recorded {}",
-                    c.name, r.fold, r.seed, r.test
-                );
-            }
-            let children = plan.behaviors[composite].children();
-            r.weights = Some(
-                children
+            let test = match test_of_fold.entry(r.fold) {
+                Entry::Occupied(e) => e.into_mut(),
+                Entry::Vacant(e) => e.insert(load_envs(&spec.envs, &problem.task, r.fold, Subset::Test)),
+            };
+            let measured = test.as_ref().map_err(Clone::clone).and_then(|test| {
+                let plan = problem.plan_of(rules)?;
+                let composite = plan
+                    .behaviors
+                    .iter()
+                    .position(|b| b.name == c.behavior)
+                    .ok_or_else(|| format!("`{}` is not in the compiled hierarchy", c.behavior))?;
+                let scored = fzb::sim::doa_usage(&plan, problem.task, test)?;
+                let uses = plan.behaviors[composite]
+                    .children()
                     .iter()
                     .map(|&b| {
                         let u = &scored.usage[b as usize];
                         report::ChildUse { child: u.behavior.clone(), doa: u.mean, ran: u.ran }
                     })
-                    .collect(),
-            );
+                    .collect();
+                Ok((fzb::sim::mean_reward(&scored.episodes), uses))
+            });
+            match measured {
+                Ok((mean, uses)) => {
+                    if mean != r.test {
+                        eprintln!(
+                            "warning: {} fold {} seed {}: its ruleset scores {mean} on test now, the run recorded {}",
+                            c.name, r.fold, r.seed, r.test
+                        );
+                    }
+                    r.weights = Some(uses);
+                }
+                Err(e) => eprintln!("warning: {} fold {} seed {}: no weights ({e})", c.name, r.fold, r.seed),
+            }
         }
     }
-    Ok(())
 }
 
 /// The CPU seconds `complete.json` recorded for a run, when it has them (older markers do not).
@@ -518,7 +538,7 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
         }
         eprintln!("{}: {} of {} runs complete", spec.name, records.len(), runs.len());
         if !args.no_weights {
-            weights(&spec, &mut records, &rules)?;
+            weights(&spec, &mut records, &rules);
         }
         let baselines = if args.no_baselines { Vec::new() } else { baselines(&spec, args.anova_seed)? };
         let r = report::build(&spec, &records, baselines, args.anova_seed);

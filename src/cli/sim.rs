@@ -7,7 +7,7 @@ use fzb::sim::{self, Controller, Subset, Task, constants};
 
 use super::diagnostics::{DiagnosticFlags, fail, fail_usage};
 use super::files::{ResultFormat, env_path, load_plan, load_policy, read_env, write_out};
-use super::run_dir::RunSummary;
+use super::run_dir::{RunKind, RunSummary};
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
@@ -236,10 +236,23 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     if run_dir && args.hierarchy.is_some() {
         eprintln!("warning: --hierarchy is ignored for a run directory (its summary names the hierarchy)");
     }
-    if run_dir && args.doa {
-        return fail_usage(
-            "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks",
-        );
+    if let (Some(s), true) = (&summary, args.doa) {
+        return fail_usage(match &s.run {
+            RunKind::Evolve(_) => {
+                let best = Path::new(&args.file).join(format!("best-{}.fzb", s.behavior));
+                if best.is_file() {
+                    format!("--doa runs a .fzb file: for this `fzb evolve` run, score its `{}`", best.display())
+                } else {
+                    "--doa runs a .fzb file; this `fzb evolve` run's best ruleset is `best_rules` in its \
+                     summary.json (`fzb experiment report` measures what it weights)"
+                        .to_string()
+                }
+            }
+            RunKind::Learn(_) => {
+                "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks"
+                    .to_string()
+            }
+        });
     }
     let subset = args.subset;
     if fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {

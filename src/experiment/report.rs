@@ -305,17 +305,21 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         .iter()
         .enumerate()
         .filter_map(|(k, c)| {
-            let rs: Vec<&Vec<ChildUse>> =
+            let all: Vec<&Vec<ChildUse>> =
                 records.iter().filter(|r| r.condition == k).filter_map(|r| r.weights.as_ref()).collect();
-            let first = rs.first()?;
+            let first = *all.first()?;
+            // A condition's runs share one hierarchy, so one list of children; a run whose list
+            // differs (its file changed between runs) is left out rather than mismatched.
+            let names = |w: &[ChildUse]| w.iter().map(|u| u.child.clone()).collect::<Vec<_>>();
+            let rs: Vec<&Vec<ChildUse>> = all.into_iter().filter(|w| names(w) == names(first)).collect();
             let children = first
                 .iter()
                 .enumerate()
-                .map(|(i, c)| {
-                    let of = |f: fn(&ChildUse) -> f64| rs.iter().filter_map(|w| w.get(i).map(f)).collect();
+                .map(|(i, u)| {
+                    let of = |f: fn(&ChildUse) -> f64| rs.iter().map(|w| f(&w[i])).collect();
                     let (doas, ran): (Vec<f64>, Vec<f64>) = (of(|u| u.doa), of(|u| u.ran));
                     ChildWeight {
-                        child: c.child.clone(),
+                        child: u.child.clone(),
                         doa: mean_sd(&doas),
                         ran: mean_sd(&ran),
                         weighted_in: ran.iter().filter(|&&x| x >= WEIGHT_FLOOR).count(),

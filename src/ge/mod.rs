@@ -208,6 +208,11 @@ impl<'a> Problem<'a> {
         Ok(plan::compile_with(&model, &checked.sources, h, &overrides))
     }
 
+    /// The plan of the hierarchy running `rules` as the evolved ruleset (what a phenotype is scored as).
+    pub fn plan_of(&self, rules: &str) -> Result<crate::plan::Plan, String> {
+        self.plan(&self.splice(rules)?)
+    }
+
     /// The phenotype of a genome, if it maps.
     pub fn phenotype(&self, genome: &[u8]) -> Option<String> {
         bnf::map(&self.compiled, genome, self.map_options).phenotype
@@ -215,9 +220,7 @@ impl<'a> Problem<'a> {
 
     /// Mean total reward of a phenotype over `envs`.
     pub fn fitness_of(&self, phenotype: &str, envs: &[Environment]) -> Result<f64, String> {
-        let candidate = self.splice(phenotype)?;
-        let plan = self.plan(&candidate)?;
-        let mut controller = Controller::new(plan)?;
+        let mut controller = Controller::new(self.plan_of(phenotype)?)?;
         let mut total = 0.0;
         for env in envs {
             total += sim::run_episode(&mut controller, self.task, env, None)?.reward;

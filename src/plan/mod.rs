@@ -262,7 +262,7 @@ pub struct Behavior {
 
 impl Behavior {
     /// Whether the engine runs it at final DOA `doa`: given one, and not below its threshold
-    /// (seed §3.4).
+    /// (seed §3.4). A NaN DOA never runs (the engine rejects non-finite DOAs before this test).
     pub fn runs_at(&self, doa: f64) -> bool {
         doa > 0.0 && doa >= self.threshold
     }

@@ -180,7 +180,7 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
         let x = node.x - node.width / 2.0;
         let behavior = &plan.behaviors[b];
         let doa = eval.map(|e| e.doas[b]);
-        let skipped = doa.is_some_and(|d| !(d > 0.0 && d >= behavior.threshold));
+        let skipped = doa.is_some_and(|d| !behavior.runs_at(d));
         let (fill, stroke, rx) = match node.level {
             Some(_) => ("#dbe9f6", "#1f4e79", 10.0),
             None => ("#fff1d0", "#8a5a00", 2.0),

@@ -4,7 +4,7 @@
 //! and a play button, each behavior's DOA and each priority over time as bars and lines (and in
 //! `fzb plot`'s picture of the hierarchy), and the sensor values of the selected agent.
 //!
-//! [`record`] runs the one episode loop (`sim::run_observed`), copying the engine's DOAs and
+//! [`record`] runs the one episode loop through `sim::run_observed`, copying the engine's DOAs and
 //! priorities after every decision, so a recorded episode is the episode `fzb simulate` scores
 //! (same steps, same reward). [`page`] writes the recording as
 //! JSON into `page.html` (numbers to 4 significant digits, positions to 0.01 units). Step `t`

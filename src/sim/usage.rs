@@ -1,8 +1,9 @@
 //! Which behaviors a hierarchy actually uses on a task: each behavior's DOA over every decision
-//! of every agent in every episode — its mean, and the share of decisions in which it ran (a DOA
-//! above zero and not below its threshold: `plan::Behavior::runs_at`, the engine's own test). The seed judged its evolved rulesets this way (§7.2: the FLOCKING rulesets gave "only
-//! ALIGNMENT a non-zero weight", the FLOCKING-CA-GS ones only the CA-GS composite); `fzb score
-//! --doa` and `fzb experiment report` measure it instead of reading rules by eye.
+//! of every agent in every episode — its mean, and the share of decisions in which it ran (a
+//! DOA above zero and not below its threshold: `plan::Behavior::runs_at`, the engine's test).
+//! The seed judged its evolved rulesets by what they weight, reading the rules by eye (§7.3.2:
+//! the FLOCKING rulesets gave "only ALIGNMENT a non-zero weight", the FLOCKING-CA-GS ones only
+//! the CA-GS composite); `fzb score --doa` and `fzb experiment report` measure it.
 //!
 //! The DOA is the one the engine runs a behavior at (after modulation: `Engine::doas`), read
 //! after each agent's decision through [`super::run_observed`]. Episodes run in parallel; each
