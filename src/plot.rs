@@ -9,7 +9,7 @@ mod hierarchy;
 
 use plotters::prelude::*;
 
-pub use hierarchy::{Evaluation, hierarchy_svg, level_of};
+pub use hierarchy::{Evaluation, hierarchy_svg};
 
 use crate::engine::Engine;
 use crate::plan::Plan;

@@ -362,8 +362,7 @@ fn sources(arg: &str) -> Result<(Spec, Vec<Planned>), String> {
     Ok((spec, planned))
 }
 
-/// A finished run's record, and its best-of-run ruleset if it is a GE run.
-fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>), String> {
+fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
     let s = RunSummary::read(dir)?;
     let rules = match &s.run {
         RunKind::Evolve(e) => Some(e.best_rules.clone()),
@@ -379,7 +378,7 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>
             _ => return Err(format!("`{}` line {}: not a curve row", dir.join(file).display(), n + 1)),
         }
     }
-    let record = Record {
+    Ok(Record {
         condition: run.condition,
         fold: run.fold,
         seed: run.seed,
@@ -388,9 +387,9 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>
         seconds: s.seconds,
         cpu_seconds: cpu_seconds(dir),
         curve,
+        rules,
         weights: None,
-    };
-    Ok((record, rules))
+    })
 }
 
 /// Fills in [`Record::weights`] for the runs of GE at a level: the best-of-run ruleset spliced
@@ -399,7 +398,7 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<(Record, Option<String>
 /// if a rerun's test reward is not the one the run recorded (it is the same computation, so it
 /// should be bit for bit). A condition or run that cannot be rerun (its file changed since, say)
 /// is left out of the weights table with a warning; the rest of the report does not need it.
-fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) {
+fn weights(spec: &Spec, records: &mut [Record]) {
     for (k, c) in spec.conditions.iter().enumerate() {
         if c.method != fzb::experiment::Method::Ge || c.monolithic {
             continue;
@@ -415,8 +414,8 @@ fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) {
             }
         };
         let mut test_of_fold = BTreeMap::new();
-        for (r, rules) in records.iter_mut().zip(rules).filter(|(r, _)| r.condition == k) {
-            let Some(rules) = rules else { continue };
+        for r in records.iter_mut().filter(|r| r.condition == k) {
+            let Some(rules) = &r.rules else { continue };
             let test = match test_of_fold.entry(r.fold) {
                 Entry::Occupied(e) => e.into_mut(),
                 Entry::Vacant(e) => e.insert(load_envs(&spec.envs, &problem.task, r.fold, Subset::Test)),
@@ -424,12 +423,10 @@ fn weights(spec: &Spec, records: &mut [Record], rules: &[Option<String>]) {
             let measured = test.as_ref().map_err(Clone::clone).and_then(|test| {
                 let plan = problem.plan_of(rules)?;
                 let composite = plan
-                    .behaviors
-                    .iter()
-                    .position(|b| b.name == c.behavior)
+                    .behavior_named(&c.behavior)
                     .ok_or_else(|| format!("`{}` is not in the compiled hierarchy", c.behavior))?;
                 let scored = fzb::sim::doa_usage(&plan, problem.task, test)?;
-                let uses = plan.behaviors[composite]
+                let uses = plan.behaviors[composite as usize]
                     .children()
                     .iter()
                     .map(|&b| {
@@ -524,21 +521,17 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
         if let Some(p) = args.permutations {
             spec.permutations = p;
         }
-        let (mut records, mut rules) = (Vec::new(), Vec::new());
+        let mut records = Vec::new();
         let mut missing = 0;
         for Planned { run, dirs } in &runs {
             match dirs.iter().find(|d| d.join(COMPLETE).is_file()) {
-                Some(d) => {
-                    let (record, r) = record(run, d, spec.learns())?;
-                    records.push(record);
-                    rules.push(r);
-                }
+                Some(d) => records.push(record(run, d, spec.learns())?),
                 None => missing += 1,
             }
         }
         eprintln!("{}: {} of {} runs complete", spec.name, records.len(), runs.len());
         if !args.no_weights {
-            weights(&spec, &mut records, &rules);
+            weights(&spec, &mut records);
         }
         let baselines = if args.no_baselines { Vec::new() } else { baselines(&spec, args.anova_seed)? };
         let r = report::build(&spec, &records, baselines, args.anova_seed);

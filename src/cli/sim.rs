@@ -275,8 +275,8 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             }
         }
     }
-    let mut usage = None;
-    let episodes = if let Some(summary) = &summary {
+    // (`usage`: each behavior's DOA under `--doa`, with the number of decisions.)
+    let (episodes, usage) = if let Some(summary) = &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
         let scored = load_policy(Path::new(&args.file), summary, task).and_then(|(problem, learners)| {
             let runs = fzb::rl::evaluate(&problem, &learners, &envs)?;
@@ -292,7 +292,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
                 .collect::<Vec<_>>())
         });
         match scored {
-            Ok(e) => e,
+            Ok(e) => (e, None),
             Err(e) => return fail(e),
         }
     } else {
@@ -302,15 +302,12 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         };
         super::mismatch::warn(&plan, &task);
         let scored = if args.doa {
-            sim::doa_usage(&plan, task, &envs).map(|s| {
-                usage = Some((s.usage, s.decisions));
-                s.episodes
-            })
+            sim::doa_usage(&plan, task, &envs).map(|s| (s.episodes, Some((s.usage, s.decisions))))
         } else {
-            sim::score(&plan, task, &envs)
+            sim::score(&plan, task, &envs).map(|e| (e, None))
         };
         match scored {
-            Ok(e) => e,
+            Ok(x) => x,
             Err(e) => return fail(e),
         }
     };

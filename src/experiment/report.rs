@@ -49,6 +49,8 @@ pub struct Record {
     pub cpu_seconds: Option<f64>,
     /// (updates or generation, validation reward), in x order.
     pub curve: Vec<(f64, f64)>,
+    /// GE: the best-of-run ruleset (the evolved composite's rules, as the run's summary holds them).
+    pub rules: Option<String>,
     /// GE at a level: each child of the evolved composite under the best-of-run ruleset on the
     /// test environments (module doc).
     pub weights: Option<Vec<ChildUse>>,
@@ -310,8 +312,9 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
             let first = *all.first()?;
             // A condition's runs share one hierarchy, so one list of children; a run whose list
             // differs (its file changed between runs) is left out rather than mismatched.
-            let names = |w: &[ChildUse]| w.iter().map(|u| u.child.clone()).collect::<Vec<_>>();
-            let rs: Vec<&Vec<ChildUse>> = all.into_iter().filter(|w| names(w) == names(first)).collect();
+            let same_children =
+                |w: &[ChildUse]| w.iter().map(|u| &u.child).eq(first.iter().map(|u| &u.child));
+            let rs: Vec<&Vec<ChildUse>> = all.into_iter().filter(|w| same_children(w)).collect();
             let children = first
                 .iter()
                 .enumerate()

@@ -267,6 +267,14 @@ impl Behavior {
         doa > 0.0 && doa >= self.threshold
     }
 
+    /// The abstraction level it runs at (a composite's; none for a primitive).
+    pub fn level(&self) -> Option<&str> {
+        match &self.kind {
+            BehaviorKind::Composite { level, .. } => Some(level),
+            BehaviorKind::Primitive => None,
+        }
+    }
+
     /// The behaviors it weights (a composite's children, in ruleset order; none for a primitive).
     pub fn children(&self) -> Vec<u32> {
         self.targets

@@ -14,7 +14,7 @@
 use std::fmt::Write;
 
 use crate::engine::Engine;
-use crate::plan::{Behavior, BehaviorKind, Plan};
+use crate::plan::Plan;
 
 /// The DOAs and priorities of one evaluation, to annotate the picture with.
 #[derive(Clone, Debug, PartialEq)]
@@ -250,14 +250,6 @@ pub fn hierarchy_svg(plan: &Plan, eval: Option<&Evaluation>) -> Result<String, S
     Ok(s)
 }
 
-/// The level a composite runs at; `None` for a primitive.
-pub fn level_of(b: &Behavior) -> Option<&str> {
-    match &b.kind {
-        BehaviorKind::Composite { level, .. } => Some(level),
-        BehaviorKind::Primitive => None,
-    }
-}
-
 /// The behaviors as nodes: children (ruleset order), parents, and rows — a composite on the row
 /// of its longest path from the root, every primitive on the bottom row.
 fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
@@ -267,7 +259,7 @@ fn nodes(plan: &Plan, annotated: bool) -> Vec<Node> {
         .behaviors
         .iter()
         .map(|b| {
-            let level = level_of(b).map(str::to_string);
+            let level = b.level().map(str::to_string);
             let children = b.children().into_iter().map(|c| c as usize).collect();
             let lines = [b.name.len() as f64 * 1.08, level.as_ref().map_or(9.0, |l| 6.0 + l.len() as f64)];
             let width = (lines[0].max(lines[1]) * CHAR + 24.0).max(least);

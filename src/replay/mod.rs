@@ -15,7 +15,7 @@
 use serde_json::{Value, json};
 
 use crate::plan::Plan;
-use crate::plot::{Evaluation, hierarchy_svg, level_of};
+use crate::plot::{Evaluation, hierarchy_svg};
 use crate::sim::wiring::{MOTORS, sensor_index};
 use crate::sim::{self, Controller, Environment, Episode, Task, TraceRow};
 
@@ -80,7 +80,7 @@ pub fn data(rec: &Recording, title: &str) -> Value {
         .behaviors
         .iter()
         .map(|b| {
-            let (level, children) = (level_of(b), b.children());
+            let (level, children) = (b.level(), b.children());
             json!({
                 "name": b.name, "level": level, "children": children, "parents": b.parents,
                 "threshold": b.threshold, "priority": b.priority.is_some(),
