@@ -344,6 +344,10 @@ level = "small"
             )))
             .unwrap();
         assert_eq!(scored["mean"], summary["test"], "the best file scores as the run did");
+        // The run directory scores its `best_rules` in its hierarchy: the same episodes and DOAs.
+        let dir_args = ["score", run.to_str().unwrap(), "--subset", "test", "--doa", "--format", "json"];
+        let from_dir: Value = serde_json::from_str(&ok(&fzb(&dir_args))).unwrap();
+        assert_eq!(from_dir, scored, "the run directory scores as its best file");
         for (k, child) in ["collision_avoidance", "goal_seek"].iter().enumerate() {
             let u = scored["doa"]["behaviors"].as_array().unwrap().iter().find(|u| u["behavior"] == *child);
             seen[k] += u.unwrap()["mean"].as_f64().unwrap() / 2.0;

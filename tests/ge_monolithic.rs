@@ -122,6 +122,26 @@ fn fzb_evolve_monolithic_runs_the_monolithic_grammar() {
     assert!(err.contains("table A.1: 1 hierarchy level (monolithic), 35 actions"), "{err}");
     let best = std::fs::read_to_string(dir.join("monolithic/best-ca_gs.fzb")).unwrap();
     assert!(best.contains("primitive ca_gs_monolithic {"), "{best}");
-    assert!(dir.join("monolithic/summary.json").is_file());
+    // The run directory scores its motor rules in the generated primitive, as the run did,
+    // whether its summary says it was monolithic or (as summaries before it did) not.
+    let summary_path = dir.join("monolithic/summary.json");
+    let text = std::fs::read_to_string(&summary_path).unwrap();
+    let mut summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(summary["monolithic"], true, "{text}");
+    let score = || {
+        let out = fzb()
+            .arg("score")
+            .arg(dir.join("monolithic"))
+            .args(["--subset", "test", "--format", "json"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()["mean"].clone()
+    };
+    assert_eq!(score(), summary["test"]);
+    summary.as_object_mut().unwrap().remove("monolithic");
+    std::fs::write(&summary_path, summary.to_string()).unwrap();
+    assert_eq!(score(), summary["test"], "an older summary, without `monolithic`");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -300,6 +300,7 @@ fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {
             population: config.population,
             best_generation: outcome.best_generation,
             best_rules: outcome.best_phenotype.clone(),
+            monolithic: Some(problem.monolithic.is_some()),
         }),
     );
     out.finish(&mut summary)?;

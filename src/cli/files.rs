@@ -1,6 +1,7 @@
 //! What the commands read from the disk besides their own arguments: `.fzb` files (through
 //! [`Disk`]) checked and compiled to a plan, environment files and a fold's subsets, a finished
-//! `fzb learn` run's best-of-run policy; and [`write_out`] for a command's result.
+//! `fzb learn` run's best-of-run policy, a finished `fzb evolve` run's best-of-run ruleset; and
+//! [`write_out`] for a command's result.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -11,7 +12,7 @@ use fzb::rl::{self, Options, Problem};
 use fzb::sim::{self, Environment, Subset, Task};
 
 use super::diagnostics::{DiagnosticOutput, fail, fail_io, has_errors};
-use super::run_dir::{RunSummary, read_run_file};
+use super::run_dir::{RunKind, RunSummary, read_run_file};
 
 /// Reads files from the disk.
 pub(super) struct Disk;
@@ -169,4 +170,43 @@ pub(super) fn load_policy(
         ));
     }
     Ok((Arc::new(problem), learners))
+}
+
+/// A finished `fzb evolve` run's best-of-run ruleset (its summary's `best_rules`) spliced into
+/// the hierarchy it evolved in, compiled. Monolithic GE's motor rules go into the generated
+/// primitive. Summaries from before fzb recorded which it was are read as a composite's ruleset,
+/// then as monolithic motor rules: the two name disjoint outputs (the composite's children, the
+/// motor commands), so at most one of them compiles.
+pub(super) fn load_ruleset(dir: &Path, summary: &RunSummary, task: Task) -> Result<fzb::plan::Plan, String> {
+    let RunKind::Evolve(run) = &summary.run else {
+        return Err(format!("`{}` is an `fzb learn` run, not an `fzb evolve` run", dir.display()));
+    };
+    let composite = || {
+        fzb::ge::Problem::new(
+            &summary.file,
+            &Disk,
+            summary.hierarchy.as_deref(),
+            &summary.behavior,
+            &summary.level,
+            task,
+            None,
+        )?
+        .plan_of(&run.best_rules)
+    };
+    let monolithic = || {
+        fzb::ge::Problem::monolithic(&summary.file, &Disk, &summary.behavior, task, None)?
+            .plan_of(&run.best_rules)
+    };
+    let planned = match run.monolithic {
+        Some(true) => monolithic(),
+        Some(false) => composite(),
+        None => composite().or_else(|e| monolithic().map_err(|_| e)),
+    };
+    planned.map_err(|e| {
+        format!(
+            "the best ruleset of `{}` does not fit `{}` as it is now (was the file changed since the run?): {e}",
+            dir.display(),
+            summary.file
+        )
+    })
 }

@@ -378,6 +378,10 @@ pub(super) struct EvolveRun {
     pub population: usize,
     pub best_generation: usize,
     pub best_rules: String,
+    /// Monolithic GE (`--monolithic`): `best_rules` are motor rules of the generated primitive.
+    /// `None` in summaries written before fzb recorded it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monolithic: Option<bool>,
 }
 
 fn yes() -> bool {

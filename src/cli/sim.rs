@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use fzb::sim::{self, Controller, Subset, Task, constants};
 
 use super::diagnostics::{DiagnosticFlags, fail, fail_usage};
-use super::files::{ResultFormat, env_path, load_plan, load_policy, read_env, write_out};
+use super::files::{ResultFormat, env_path, load_plan, load_policy, load_ruleset, read_env, write_out};
 use super::run_dir::{RunKind, RunSummary};
 
 #[derive(clap::Args)]
@@ -41,8 +41,9 @@ pub struct SimulateArgs {
 
 #[derive(clap::Args)]
 pub struct ScoreArgs {
-    /// The hierarchy's .fzb file, or a finished `fzb learn` run directory (its best-of-run
-    /// policy, as learned: greedy on the networks).
+    /// The hierarchy's .fzb file, or a finished run directory: an `fzb learn` run's best-of-run
+    /// policy, as learned (greedy on the networks), or an `fzb evolve` run's best-of-run ruleset
+    /// (`best_rules` in its summary) in the hierarchy it evolved in.
     file: String,
     /// The hierarchy to run (default: the first the file itself declares).
     #[arg(long)]
@@ -236,23 +237,10 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     if run_dir && args.hierarchy.is_some() {
         eprintln!("warning: --hierarchy is ignored for a run directory (its summary names the hierarchy)");
     }
-    if let (Some(s), true) = (&summary, args.doa) {
-        return fail_usage(match &s.run {
-            RunKind::Evolve(_) => {
-                let best = Path::new(&args.file).join(format!("best-{}.fzb", s.behavior));
-                if best.is_file() {
-                    format!("--doa runs a .fzb file: for this `fzb evolve` run, score its `{}`", best.display())
-                } else {
-                    "--doa runs a .fzb file; this `fzb evolve` run's best ruleset is `best_rules` in its \
-                     summary.json (`fzb experiment report` measures what it weights)"
-                        .to_string()
-                }
-            }
-            RunKind::Learn(_) => {
-                "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks"
-                    .to_string()
-            }
-        });
+    if let (Some(RunKind::Learn(_)), true) = (summary.as_ref().map(|s| &s.run), args.doa) {
+        return fail_usage(
+            "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks",
+        );
     }
     let subset = args.subset;
     if fold >= constants::ENVIRONMENTS / constants::FOLD_SIZE {
@@ -276,7 +264,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         }
     }
     // (`usage`: each behavior's DOA under `--doa`, with the number of decisions.)
-    let (episodes, usage) = if let Some(summary) = &summary {
+    let (episodes, usage) = if let Some(summary @ RunSummary { run: RunKind::Learn(_), .. }) = &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
         let scored = load_policy(Path::new(&args.file), summary, task).and_then(|(problem, learners)| {
             let runs = fzb::rl::evaluate(&problem, &learners, &envs)?;
@@ -296,9 +284,16 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
             Err(e) => return fail(e),
         }
     } else {
-        let plan = match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
-            Ok(p) => p,
-            Err(c) => return c,
+        // A .fzb file, or a finished `fzb evolve` run's best-of-run ruleset in its hierarchy.
+        let plan = match &summary {
+            Some(summary) => match load_ruleset(Path::new(&args.file), summary, task) {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            },
+            None => match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
+                Ok(p) => p,
+                Err(c) => return c,
+            },
         };
         super::mismatch::warn(&plan, &task);
         let scored = if args.doa {
