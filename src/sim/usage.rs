@@ -35,41 +35,67 @@ pub struct Scored {
     pub decisions: u64,
 }
 
+/// Per-behavior sums of DOAs and of decisions run, over `decisions` agent decisions.
+struct Tally {
+    sum: Vec<f64>,
+    ran: Vec<u64>,
+    decisions: u64,
+}
+
+impl Tally {
+    fn new(behaviors: usize) -> Tally {
+        Tally { sum: vec![0.0; behaviors], ran: vec![0; behaviors], decisions: 0 }
+    }
+
+    /// One decision, given the DOA each behavior ran at.
+    fn decision(&mut self, doas: &[f64], plan: &Plan) {
+        self.decisions += 1;
+        for ((b, &d), beh) in doas.iter().enumerate().zip(&plan.behaviors) {
+            self.sum[b] += d;
+            self.ran[b] += u64::from(beh.runs_at(d));
+        }
+    }
+
+    /// Adds another tally's sums (an episode's, in environment order).
+    fn add(&mut self, other: &Tally) {
+        self.decisions += other.decisions;
+        for (s, o) in self.sum.iter_mut().zip(&other.sum) {
+            *s += o;
+        }
+        for (r, o) in self.ran.iter_mut().zip(&other.ran) {
+            *r += o;
+        }
+    }
+}
+
 /// Scores `plan` on `envs` and measures its behaviors' DOAs (module doc).
 pub fn doa_usage(plan: &Plan, task: Task, envs: &[Environment]) -> Result<Scored, String> {
     Controller::new(plan.clone())?;
     let n = plan.behaviors.len();
-    let runs: Vec<(Episode, Vec<f64>, Vec<u64>, u64)> = envs
+    let runs: Vec<(Episode, Tally)> = envs
         .par_iter()
         .map(|env| {
             let mut controller = Controller::new(plan.clone())?;
-            let (mut sum, mut ran, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+            let mut tally = Tally::new(n);
             let episode = run_observed(&mut controller, task, env, None, &mut |engine| {
-                decisions += 1;
-                for ((b, &d), beh) in engine.doas().iter().enumerate().zip(&plan.behaviors) {
-                    sum[b] += d;
-                    ran[b] += u64::from(beh.runs_at(d));
-                }
+                tally.decision(engine.doas(), plan)
             })?;
-            Ok((episode, sum, ran, decisions))
+            Ok((episode, tally))
         })
         .collect::<Result<_, String>>()?;
-    let (mut sum, mut ran, mut decisions) = (vec![0.0; n], vec![0u64; n], 0u64);
+    let mut total = Tally::new(n);
     let mut episodes = Vec::with_capacity(runs.len());
-    for (episode, s, a, d) in runs {
+    for (episode, tally) in runs {
         episodes.push(episode);
-        decisions += d;
-        for b in 0..n {
-            sum[b] += s[b];
-            ran[b] += a[b];
-        }
+        total.add(&tally);
     }
+    let decisions = total.decisions;
     let per = |x: f64| if decisions == 0 { 0.0 } else { x / decisions as f64 };
     let usage = plan
         .behaviors
         .iter()
-        .enumerate()
-        .map(|(b, beh)| Usage { behavior: beh.name.clone(), mean: per(sum[b]), ran: per(ran[b] as f64) })
+        .zip(total.sum.iter().zip(&total.ran))
+        .map(|(beh, (&sum, &ran))| Usage { behavior: beh.name.clone(), mean: per(sum), ran: per(ran as f64) })
         .collect();
     Ok(Scored { episodes, usage, decisions })
 }
