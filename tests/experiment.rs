@@ -165,6 +165,16 @@ fn a_tiny_spec_end_to_end() {
     assert!(chart.contains("Full (2 runs)") && chart.contains("95 % band"));
     let csv = std::fs::read_to_string(svg.join("tiny.csv")).unwrap();
     assert!(csv.starts_with("condition,x,mean,low,high,runs\nfull,100,"), "{csv}");
+    // Each run's best-of-run test reward is a dot, beside a line per baseline row of the report.
+    let test_chart = std::fs::read_to_string(svg.join("tiny-test.svg")).unwrap();
+    assert!(test_chart.contains("Full (2)") && test_chart.contains("Small (2)"), "{test_chart}");
+    assert_eq!(test_chart.matches("<circle").count(), 4, "{test_chart}");
+    assert!(test_chart.contains("best constant on training ("), "{test_chart}");
+    assert_eq!(
+        test_chart.matches("stroke-dasharray").count(),
+        2 * 5,
+        "a line and a legend entry per baseline"
+    );
 
     // The results directory alone reports the same numbers (it holds the spec and the runs).
     let from_results =

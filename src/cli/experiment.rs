@@ -85,7 +85,8 @@ pub struct ReportArgs {
     /// Spec files, or result directories (each with spec.toml and one folder per run).
     #[arg(required = true)]
     sources: Vec<String>,
-    /// Write each experiment's learning curves here as NAME.svg and NAME.csv.
+    /// Write each experiment's learning curves here as NAME.svg and NAME.csv, and every run's
+    /// best-of-run test reward beside the baselines as NAME-test.svg.
     #[arg(long)]
     svg: Option<String>,
     /// How the report is printed: Markdown tables, or JSON.
@@ -537,10 +538,12 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
         let r = report::build(&spec, &records, baselines, args.anova_seed);
         if let Some(dir) = &args.svg {
             std::fs::create_dir_all(dir).map_err(|e| format!("cannot create `{dir}`: {e}"))?;
-            for (ext, body) in
-                [("svg", report::chart(&spec, &records)), ("csv", report::curves_csv(&spec, &records))]
-            {
-                let p = Path::new(dir).join(format!("{}.{ext}", spec.name));
+            for (suffix, body) in [
+                (".svg", report::chart(&spec, &records)),
+                (".csv", report::curves_csv(&spec, &records)),
+                ("-test.svg", report::test_chart(&spec, &records, &r.baselines)),
+            ] {
+                let p = Path::new(dir).join(format!("{}{suffix}", spec.name));
                 write_atomic(&p, &body)?;
                 eprintln!("wrote {}", p.display());
             }

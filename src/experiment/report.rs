@@ -2,7 +2,8 @@
 //! mean ± sd best-of-run test reward beside the seed's; per comparison the fold-paired Student's
 //! t-test with the Bonferroni adjustment, the direction of the effect and the randomized two-way
 //! ANOVA of the learning curves, each beside the seed's verdict; the learning curves' mean and
-//! 95 % band as CSV and SVG (log x axis for RL).
+//! 95 % band as CSV and SVG (log x axis for RL); each run's best-of-run test reward as a dot
+//! by condition, beside the baselines' lines ([`test_chart`]).
 //!
 //! **Pairing.** The t-test pairs folds: each condition's runs of a fold are averaged first, since
 //! runs of one fold share their test environments (docs/learning.md).
@@ -26,6 +27,7 @@ use serde::Serialize;
 
 use super::seed::{self, SeedP};
 use super::{Spec, slug};
+use crate::chart::strip::{Reference, Row, Strip};
 use crate::chart::{Chart, PALETTE, Series};
 use crate::stats::{Anova, bonferroni, mean_sd, paired_t_test, randomized_two_way};
 
@@ -582,6 +584,55 @@ pub fn chart(spec: &Spec, records: &[Record]) -> String {
         y_label: "mean validation reward".into(),
         log_x: spec.learns(),
         series,
+    }
+    .svg()
+}
+
+/// Every run's best-of-run test reward, a row per condition (spec order), beside the baselines
+/// (their mean over folds) as dashed lines: a learned result that a baseline matches shows as one.
+/// Baselines are named as in the report (without `.fzb`).
+pub fn test_chart(spec: &Spec, records: &[Record], baselines: &[Baseline]) -> String {
+    let rows = spec
+        .conditions
+        .iter()
+        .enumerate()
+        .map(|(k, c)| Row {
+            name: c.name.clone(),
+            values: records.iter().filter(|r| r.condition == k).map(|r| r.test).collect(),
+        })
+        .collect();
+    // A colour per kind of baseline, a dash pattern per file (or task) it is of.
+    let mut groups: Vec<&str> = Vec::new();
+    let references = baselines
+        .iter()
+        .map(|b| {
+            let (kind, group) = b.name.split_once(", ").unwrap_or((&b.name, ""));
+            let g = groups.iter().position(|x| *x == group).unwrap_or_else(|| {
+                groups.push(group);
+                groups.len() - 1
+            });
+            let color = match kind {
+                "hand-written" => "#000000",
+                "best constant on training" => "#d55e00",
+                "best constant on test (upper bound)" => "#e69f00",
+                "random" => "#cc79a7",
+                "standing still" => "#999999",
+                _ => PALETTE[5],
+            };
+            let dash = ["6 4", "2 3", "10 3 2 3"][g % 3];
+            Reference {
+                name: b.name.replace(".fzb", ""),
+                value: b.test.0,
+                color: color.into(),
+                dash: dash.into(),
+            }
+        })
+        .collect();
+    Strip {
+        title: spec.title.clone(),
+        x_label: "best-of-run test reward (each dot a run)".into(),
+        rows,
+        references,
     }
     .svg()
 }

@@ -4,8 +4,12 @@
 //! is not positive on a log axis) are left out of their line. Linear axes are ticked at round
 //! values (1, 2, 2.5 or 5 × 10ᵏ apart) labelled with as many decimals as the step needs, and an axis
 //! whose values are all whole numbers (generations, updates) gets whole-number ticks only.
+//! [`strip`] draws values as dots by group, beside reference lines (the experiment report's
+//! best-of-run test rewards beside the baselines).
 
 use std::fmt::Write;
+
+pub mod strip;
 
 /// One line: legend, colour (any SVG colour) and `(x, y)` points in x order.
 #[derive(Clone, Debug)]
