@@ -175,6 +175,19 @@ fn a_tiny_spec_end_to_end() {
         2 * 5,
         "a line and a legend entry per baseline"
     );
+    // Each kind of baseline has its own colour (picked by its name: a renamed kind shows here).
+    let mut colours: Vec<&str> = test_chart
+        .lines()
+        .filter(|l| l.contains("stroke-dasharray"))
+        .map(|l| l.split("stroke=\"").nth(1).unwrap().split('"').next().unwrap())
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert_eq!(
+        colours,
+        ["#000000", "#999999", "#cc79a7", "#d55e00", "#e69f00"],
+        "none falls back to the palette"
+    );
 
     // The results directory alone reports the same numbers (it holds the spec and the runs).
     let from_results =

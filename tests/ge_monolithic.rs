@@ -140,6 +140,21 @@ fn fzb_evolve_monolithic_runs_the_monolithic_grammar() {
         serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()["mean"].clone()
     };
     assert_eq!(score(), summary["test"]);
+    // --doa runs the generated root and primitive: the primitive runs in every decision, at
+    // FULL's centroid.
+    let doa = fzb()
+        .arg("score")
+        .arg(dir.join("monolithic"))
+        .args(["--subset", "test", "--doa", "--format", "json"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(doa.status.success(), "{}", String::from_utf8_lossy(&doa.stderr));
+    let doa: serde_json::Value = serde_json::from_slice(&doa.stdout).unwrap();
+    let behaviors = doa["doa"]["behaviors"].as_array().unwrap();
+    let primitive = behaviors.iter().find(|b| b["behavior"] == "ca_gs_monolithic").unwrap();
+    assert_eq!(primitive["ran"].as_f64(), Some(1.0), "{doa}");
+    assert!(primitive["mean"].as_f64().unwrap() > 0.9, "{doa}");
     summary.as_object_mut().unwrap().remove("monolithic");
     std::fs::write(&summary_path, summary.to_string()).unwrap();
     assert_eq!(score(), summary["test"], "an older summary, without `monolithic`");

@@ -115,6 +115,10 @@ fn a_composite_run_scores_as_reported_and_is_reported() {
     };
     assert_eq!(outcomes(&crisp), outcomes(&rules));
     assert!((crisp["mean"].as_f64().unwrap() - rules["mean"].as_f64().unwrap()).abs() < 0.01);
+    // A learned run acts through its networks: --doa is refused, as a usage error.
+    let o = fzb(["score", dir.to_str().unwrap(), "--doa"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("act through its networks"), "{o:?}");
     // Damaged networks are an error, not a panic.
     let nets = dir.join("best-networks.json");
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&nets).unwrap()).unwrap();

@@ -1,4 +1,4 @@
-//! A small SVG line chart, the one picture format of fzb's run outputs: GE's fitness per
+//! A small SVG line chart, the picture of fzb's run outputs over time: GE's fitness per
 //! generation, RL's learning curve and `fzb report`'s comparison of runs. Linear or log₁₀ x axis,
 //! a linear y axis fitted to the finite values, a legend; points that are not finite (or whose x
 //! is not positive on a log axis) are left out of their line. Linear axes are ticked at round
@@ -42,7 +42,7 @@ pub const PALETTE: [&str; 8] =
     ["#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#f0e442", "#000000"];
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// Round tick values in `[lo, hi]` about `hi - lo` / 5 apart (1, 2, 2.5 or 5 × 10ᵏ; at least 1
@@ -185,7 +185,7 @@ impl Chart {
                 s,
                 r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"{dash}/>"#,
                 p.join(" "),
-                c = line.color
+                c = esc(&line.color)
             );
             let ly = top + 10.0 + 16.0 * k as f64;
             let _ = writeln!(
@@ -196,7 +196,7 @@ impl Chart {
                 xr + 37.0,
                 ly + 4.0,
                 esc(&line.name),
-                c = line.color
+                c = esc(&line.color)
             );
         }
         s.push_str("</svg>\n");

@@ -41,7 +41,11 @@ impl Strip {
     /// The chart as a standalone SVG document.
     pub fn svg(&self) -> String {
         // The legend is below the axis, a line per reference.
-        let (left, right, top, axis, row_h, entry) = (150.0, 20.0, 35.0, 45.0, 30.0, 16.0);
+        // Row labels are right-aligned left of the plot: room for the longest (about 7 px a
+        // character at 12 px).
+        let longest = self.rows.iter().map(|r| r.name.chars().count() + 5).max().unwrap_or(0);
+        let left = (7.0 * longest as f64 + 12.0).max(150.0);
+        let (right, top, axis, row_h, entry) = (20.0, 35.0, 45.0, 30.0, 16.0);
         let w = 760.0;
         let yb = top + row_h * self.rows.len().max(1) as f64;
         let legend = yb + axis + 4.0;
@@ -215,7 +219,8 @@ mod tests {
         assert_eq!(lines.len(), 2, "{svg}");
         assert!(dots.iter().all(|&x| x > lines[1]), "{dots:?} {lines:?}");
         assert!(dots[1] < lines[0] && lines[0] < dots[2], "{dots:?} {lines:?}");
-        assert_eq!(svg, strip().svg(), "the same values give the same bytes");
+        // The dots' positions, pinned (a change in layout or spread shows here).
+        assert_eq!(dots, [637.7, 680.5, 723.3, 380.8], "{svg}");
     }
 
     #[test]
@@ -224,5 +229,27 @@ mod tests {
         assert_eq!(svg.matches(r#"width="4" height="14""#).count(), 2, "one mean marker per row");
         let empty = Strip { title: "t".into(), x_label: "x".into(), rows: vec![], references: vec![] };
         assert!(empty.svg().ends_with("</svg>\n"), "no rows, no panic");
+        // Odd rows: no finite value, one value, equal values; a reference that is not finite.
+        let odd = Strip {
+            title: "t".into(),
+            x_label: "x".into(),
+            rows: vec![
+                Row { name: "none".into(), values: vec![f64::NAN] },
+                Row { name: "one".into(), values: vec![5.0] },
+                Row { name: "equal".into(), values: vec![5.0, 5.0] },
+            ],
+            references: vec![Reference {
+                name: "nan".into(),
+                value: f64::NAN,
+                color: "#000".into(),
+                dash: "1 1".into(),
+            }],
+        };
+        let svg = odd.svg();
+        assert!(svg.contains("none (0)") && svg.contains("one (1)") && svg.contains("equal (2)"), "{svg}");
+        assert_eq!(svg.matches("<circle").count(), 3, "{svg}");
+        assert_eq!(svg.matches(r#"width="4" height="14""#).count(), 2, "no bar without values: {svg}");
+        assert_eq!(svg.matches(r#"stroke-dasharray="1 1""#).count(), 1, "a legend entry, no line: {svg}");
+        assert!(!svg.contains("NaN\""), "no NaN coordinate: {svg}");
     }
 }

@@ -12,7 +12,7 @@ use fzb::rl::{self, Options, Problem};
 use fzb::sim::{self, Environment, Subset, Task};
 
 use super::diagnostics::{DiagnosticOutput, fail, fail_io, has_errors};
-use super::run_dir::{RunKind, RunSummary, read_run_file};
+use super::run_dir::{RunSummary, read_run_file};
 
 /// Reads files from the disk.
 pub(super) struct Disk;
@@ -178,9 +178,14 @@ pub(super) fn load_policy(
 /// then as monolithic motor rules: the two name disjoint outputs (the composite's children, the
 /// motor commands), so at most one of them compiles.
 pub(super) fn load_ruleset(dir: &Path, summary: &RunSummary, task: Task) -> Result<fzb::plan::Plan, String> {
-    let RunKind::Evolve(run) = &summary.run else {
-        return Err(format!("`{}` is an `fzb learn` run, not an `fzb evolve` run", dir.display()));
-    };
+    let run = summary.evolve(dir)?;
+    if !Path::new(&summary.file).is_file() {
+        return Err(format!(
+            "the run's file `{}` is not found (its path is relative to where the run was started: \
+             run fzb from there, e.g. the repository for `results/`)",
+            summary.file
+        ));
+    }
     let composite = || {
         fzb::ge::Problem::new(
             &summary.file,

@@ -309,8 +309,9 @@ pub(super) fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// A file of a finished run directory, with an error that says what the directory should be.
 pub(super) fn read_run_file(dir: &Path, name: &str) -> Result<String, String> {
     let p = dir.join(name);
-    super::read::text(&p)
-        .map_err(|e| format!("cannot read `{}`: {e} (is it a finished `fzb learn` run?)", p.display()))
+    super::read::text(&p).map_err(|e| {
+        format!("cannot read `{}`: {e} (is it a finished `fzb learn` or `fzb evolve` run?)", p.display())
+    })
 }
 
 /// `summary.json` of a finished run: what ran, its result, and how long it took.
@@ -326,7 +327,7 @@ pub(super) struct RunSummary {
     pub seed: u64,
     /// The best-of-run's mean validation reward.
     pub validation: f64,
-    /// The best-of-run's mean test reward (what `fzb score RUN_DIR --set test` reproduces).
+    /// The best-of-run's mean test reward (what `fzb score RUN_DIR --subset test` reproduces).
     pub test: f64,
     /// Wall-clock seconds of the run: the sum of `segments`.
     pub seconds: f64,
@@ -424,6 +425,15 @@ impl RunSummary {
     }
 
     /// The `fzb learn` part, or an error naming the run.
+    pub fn evolve(&self, dir: &Path) -> Result<&EvolveRun, String> {
+        match &self.run {
+            RunKind::Evolve(e) => Ok(e),
+            RunKind::Learn(_) => {
+                Err(format!("`{}` is an `fzb learn` run, not an `fzb evolve` run", dir.display()))
+            }
+        }
+    }
+
     pub fn learn(&self, dir: &Path) -> Result<&LearnRun, String> {
         match &self.run {
             RunKind::Learn(l) => Ok(l),

@@ -227,7 +227,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         return fail_usage("--task is required: the task to score in, e.g. `--task ca-gs-2d`");
     };
     if let (Some(own), true) = (&run_task, run_task.as_deref() != Some(task_name.as_str())) {
-        eprintln!("warning: the run learned on `{own}`; scoring its policy on `{task_name}`");
+        eprintln!("warning: the run was on `{own}`; scoring it on `{task_name}`");
     }
     let task = match task(&task_name) {
         Ok(t) => t,

@@ -590,7 +590,8 @@ pub fn chart(spec: &Spec, records: &[Record]) -> String {
 
 /// Every run's best-of-run test reward, a row per condition (spec order), beside the baselines
 /// (their mean over folds) as dashed lines: a learned result that a baseline matches shows as one.
-/// Baselines are named as in the report (without `.fzb`).
+/// Baselines are named as in the report's rows, without the file's `.fzb`; colour by kind,
+/// dash pattern by the file (or task) a row is of.
 pub fn test_chart(spec: &Spec, records: &[Record], baselines: &[Baseline]) -> String {
     let rows = spec
         .conditions
@@ -619,7 +620,7 @@ pub fn test_chart(spec: &Spec, records: &[Record], baselines: &[Baseline]) -> St
                 "standing still" => "#999999",
                 _ => PALETTE[5],
             };
-            let dash = ["6 4", "2 3", "10 3 2 3"][g % 3];
+            let dash = ["6 4", "2 3", "10 3 2 3", "12 4", "1 2"][g % 5];
             Reference {
                 name: b.name.replace(".fzb", ""),
                 value: b.test.0,
