@@ -41,6 +41,35 @@ pub struct Chart {
 pub const PALETTE: [&str; 8] =
     ["#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#f0e442", "#000000"];
 
+/// Pixels a title line takes (14 px text).
+const TITLE_LINE: f64 = 17.0;
+
+/// A title as `<text>` lines from `(x, 20)` down, wrapped at spaces to fit `width` pixels (about
+/// 7.5 px a character at 14 px), and the height the lines below the first take.
+fn title(text: &str, x: f64, width: f64) -> (String, f64) {
+    let fits = (width / 7.5) as usize;
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.chars().count() <= fits => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    let mut s = String::new();
+    for (k, line) in lines.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r##"<text x="{x}" y="{}" font-size="14">{}</text>"##,
+            20.0 + TITLE_LINE * k as f64,
+            esc(line)
+        );
+    }
+    (s, TITLE_LINE * lines.len().saturating_sub(1) as f64)
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -98,8 +127,9 @@ fn label(v: f64, decimals: usize) -> String {
 impl Chart {
     /// The chart as a standalone SVG document.
     pub fn svg(&self) -> String {
-        let (w, h) = (760.0, 420.0);
-        let (left, right, top, bottom) = (60.0, 220.0, 35.0, 45.0);
+        let (w, left, right, bottom) = (760.0, 60.0, 220.0, 45.0);
+        let (heading, below) = title(&self.title, left, w - left - 10.0);
+        let (h, top) = (420.0 + below, 35.0 + below);
         let fx = |x: f64| if self.log_x { x.log10() } else { x };
         let keep = |&(x, y): &(f64, f64)| y.is_finite() && x.is_finite() && (!self.log_x || x > 0.0);
         let pts: Vec<(f64, f64)> =
@@ -124,7 +154,7 @@ impl Chart {
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#
         );
         let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
-        let _ = writeln!(s, r##"<text x="{left}" y="20" font-size="14">{}</text>"##, esc(&self.title));
+        s.push_str(&heading);
         let (xr, yb) = (w - right, h - bottom);
         let _ = writeln!(
             s,
@@ -241,6 +271,30 @@ mod tests {
             "0.25 is labelled 0.25"
         );
         assert_eq!(nice_ticks(0.0, 1.0, true).0, vec![0.0, 1.0], "whole numbers: no tick at 0.5");
+    }
+
+    #[test]
+    fn a_long_title_wraps_at_spaces_and_moves_the_plot_down() {
+        let short = title("CA-GS 2-D", 60.0, 690.0);
+        assert_eq!(short, ("<text x=\"60\" y=\"20\" font-size=\"14\">CA-GS 2-D</text>\n".to_string(), 0.0));
+        let words = "FLOCKING-CA 2-D, reinforcement learning, 1,000,000 updates: modulation extension against the original algorithm (the finding of seed fig. 7.11)";
+        let (text, below) = title(words, 60.0, 690.0);
+        let lines = labels(&text);
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert_eq!(lines.join(" "), words, "every word, in order");
+        assert!(lines.iter().all(|l| l.chars().count() as f64 * 7.5 <= 690.0), "{lines:?}");
+        assert_eq!(below, TITLE_LINE);
+        let chart = Chart {
+            title: words.into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            log_x: false,
+            series: vec![],
+        };
+        assert!(chart.svg().starts_with(&format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"{}\"",
+            420.0 + TITLE_LINE
+        )));
     }
 
     #[test]

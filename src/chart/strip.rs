@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use super::{PALETTE, esc, label, nice_ticks};
+use super::{PALETTE, esc, label, nice_ticks, title};
 use crate::stats::mean_sd;
 
 /// One row: its name and its values (non-finite ones are left out).
@@ -45,8 +45,9 @@ impl Strip {
         // character at 12 px).
         let longest = self.rows.iter().map(|r| r.name.chars().count() + 5).max().unwrap_or(0);
         let left = (7.0 * longest as f64 + 12.0).max(150.0);
-        let (right, top, axis, row_h, entry) = (20.0, 35.0, 45.0, 30.0, 16.0);
-        let w = 760.0;
+        let (w, right, axis, row_h, entry) = (760.0, 20.0, 45.0, 30.0, 16.0);
+        let (heading, below) = title(&self.title, 10.0, w - 20.0);
+        let top = 35.0 + below;
         let yb = top + row_h * self.rows.len().max(1) as f64;
         let legend = yb + axis + 4.0;
         let h = legend + entry * (self.references.len() + 1) as f64 + 6.0;
@@ -75,7 +76,7 @@ impl Strip {
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#
         );
         let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
-        let _ = writeln!(s, r##"<text x="10" y="20" font-size="14">{}</text>"##, esc(&self.title));
+        s.push_str(&heading);
         let _ = writeln!(s, r##"<line x1="{left}" y1="{yb}" x2="{xr}" y2="{yb}" stroke="#333"/>"##);
         let whole = values.iter().all(|v| *v == v.trunc());
         let (ticks, decimals) = nice_ticks(x0, x1, whole);
