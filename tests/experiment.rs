@@ -193,6 +193,9 @@ fn a_tiny_spec_end_to_end() {
     let from_results =
         ok(&fzb(&["experiment", "report", dir.join("results").join("tiny").to_str().unwrap()]));
     assert_eq!(from_results, md);
+    // A runs directory that lost a file but kept its marker reads the copy under results/.
+    std::fs::remove_file(run_dir(&dir, "full-f0-s1").join("curve.csv")).unwrap();
+    assert_eq!(ok(&fzb(&["experiment", "report", spec])), md, "falls back to results/");
     let json: Value =
         serde_json::from_str(&ok(&fzb(&["experiment", "report", spec, "--format", "json"]))).unwrap();
     let cmp = &json[0]["comparisons"][0];

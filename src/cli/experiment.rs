@@ -525,9 +525,16 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
         let mut records = Vec::new();
         let mut missing = 0;
         for Planned { run, dirs } in &runs {
-            match dirs.iter().find(|d| d.join(COMPLETE).is_file()) {
-                Some(d) => records.push(record(run, d, spec.learns())?),
-                None => missing += 1,
+            // The first complete copy that reads: a runs directory that holds only the marker
+            // (seeded to skip a rerun) falls back to the copy under `results/`.
+            let mut first_error = None;
+            let found = dirs.iter().filter(|d| d.join(COMPLETE).is_file()).find_map(|d| {
+                record(run, d, spec.learns()).map_err(|e| first_error.get_or_insert(e).clone()).ok()
+            });
+            match (found, first_error) {
+                (Some(r), _) => records.push(r),
+                (None, Some(e)) => return Err(e),
+                (None, None) => missing += 1,
             }
         }
         eprintln!("{}: {} of {} runs complete", spec.name, records.len(), runs.len());
