@@ -175,7 +175,7 @@ fn a_tiny_spec_end_to_end() {
         2 * 5,
         "a line and a legend entry per baseline"
     );
-    // Each kind of baseline has its own colour (picked by its name: a renamed kind shows here).
+    // Each kind of baseline has its own colour (`report::BaselineKind`).
     let mut colours: Vec<&str> = test_chart
         .lines()
         .filter(|l| l.contains("stroke-dasharray"))

@@ -2,6 +2,7 @@
 //! determinism, environment generation within appendix B's ranges, and the committed sets.
 
 use fzb::plan::Plan;
+use fzb::sim::baseline::Kind;
 use fzb::sim::env::{AgentStart, Environment, Hazard, Obstacle};
 use fzb::sim::{self, Controller, Outcome, Task, World, constants};
 
@@ -260,12 +261,12 @@ fn baselines_score_the_hierarchy_itself_and_every_constant_root_assignment() {
     let names: Vec<&str> = b.rows.iter().map(|r| r.name.as_str()).collect();
     assert_eq!(names, ["hand-written", "standing still", "random", "best constant"]);
     let own = sim::mean_reward(&sim::score(&p, task, &envs).unwrap());
-    assert_eq!(b.row("hand-written").unwrap().mean, own);
+    assert_eq!(b.row(Kind::HandWritten).unwrap().mean, own);
     assert_eq!(b.constants.len(), 25, "two children, five DOA terms");
     assert!(b.constants.windows(2).all(|w| w[0].mean >= w[1].mean), "best first");
-    assert_eq!(b.row("best constant").unwrap().mean, b.constants[0].mean);
+    assert_eq!(b.row(Kind::BestConstant).unwrap().mean, b.constants[0].mean);
     // Standing still reaches no goal.
-    assert_eq!(b.row("standing still").unwrap().goals, 0);
+    assert_eq!(b.row(Kind::StandingStill).unwrap().goals, 0);
     // The same seed gives the same random row.
     assert_eq!(sim::baseline::baselines(&p, task, &envs, 1).unwrap().rows[2], b.rows[2]);
 }
@@ -331,10 +332,10 @@ fn ca_gs_interceptors_cross_the_way_to_the_goal() {
 fn assert_hand_written_beats_constants(file: &str, task: &str) {
     let envs = committed_envs(task, 0..40);
     let b = sim::baseline::baselines(&example(file), Task::parse(task).unwrap(), &envs, 1).unwrap();
-    let own = b.row("hand-written").unwrap().mean;
-    let best = b.row("best constant").unwrap().mean;
+    let own = b.row(Kind::HandWritten).unwrap().mean;
+    let best = b.row(Kind::BestConstant).unwrap().mean;
     assert!(own >= best + 10.0, "{task}: hand-written {own} vs best constant {best}");
-    assert!(b.row("standing still").unwrap().mean < own - 100.0, "{task}");
+    assert!(b.row(Kind::StandingStill).unwrap().mean < own - 100.0, "{task}");
 }
 
 #[test]

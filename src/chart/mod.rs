@@ -44,6 +44,31 @@ pub const PALETTE: [&str; 8] =
 /// Pixels a title line takes (14 px text).
 const TITLE_LINE: f64 = 17.0;
 
+/// Where a degenerate axis (all its values within 1e-9) gets its unit width.
+#[derive(Clone, Copy)]
+enum Widen {
+    /// From the value up.
+    Up,
+    /// Centred on it.
+    Centred,
+}
+
+/// The least and greatest of `values` (all finite), as an axis's range: `(0, 1)` when there are
+/// none, a unit width placed by `widen` when they (nearly) coincide.
+fn span(values: impl Iterator<Item = f64>, widen: Widen) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        (0.0, 1.0)
+    } else if hi - lo < 1e-9 {
+        match widen {
+            Widen::Up => (lo, lo + 1.0),
+            Widen::Centred => (lo - 0.5, hi + 0.5),
+        }
+    } else {
+        (lo, hi)
+    }
+}
+
 /// A title as `<text>` lines from `(x, 20)` down, wrapped at spaces to fit `width` pixels (about
 /// 7.5 px a character at 14 px), and the height the lines below the first take.
 fn title(text: &str, x: f64, width: f64) -> (String, f64) {
@@ -134,18 +159,8 @@ impl Chart {
         let keep = |&(x, y): &(f64, f64)| y.is_finite() && x.is_finite() && (!self.log_x || x > 0.0);
         let pts: Vec<(f64, f64)> =
             self.series.iter().flat_map(|s| s.points.iter().copied().filter(keep)).collect();
-        let range = |vals: &mut dyn Iterator<Item = f64>| {
-            let (lo, hi) = vals.fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
-            if lo > hi {
-                (0.0, 1.0)
-            } else if hi - lo < 1e-9 {
-                (lo, lo + 1.0)
-            } else {
-                (lo, hi)
-            }
-        };
-        let (x0, x1) = range(&mut pts.iter().map(|p| fx(p.0)));
-        let (y0, y1) = range(&mut pts.iter().map(|p| p.1));
+        let (x0, x1) = span(pts.iter().map(|p| fx(p.0)), Widen::Up);
+        let (y0, y1) = span(pts.iter().map(|p| p.1), Widen::Up);
         let px = |x: f64| left + (fx(x) - x0) / (x1 - x0) * (w - left - right);
         let py = |y: f64| h - bottom - (y - y0) / (y1 - y0) * (h - top - bottom);
         let mut s = String::new();

@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use super::{PALETTE, esc, label, nice_ticks, title};
+use super::{PALETTE, Widen, esc, label, nice_ticks, span, title};
 use crate::stats::mean_sd;
 
 /// One row: its name and its values (non-finite ones are left out).
@@ -60,12 +60,7 @@ impl Strip {
             .filter(finite)
             .copied()
             .collect();
-        let (mut x0, mut x1) = values.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-        if x0 > x1 {
-            (x0, x1) = (0.0, 1.0);
-        } else if x1 - x0 < 1e-9 {
-            (x0, x1) = (x0 - 0.5, x1 + 0.5);
-        }
+        let (x0, x1) = span(values.iter().copied(), Widen::Centred);
         let pad = (x1 - x0) * 0.03;
         let (x0, x1) = (x0 - pad, x1 + pad);
         let xr = w - right;

@@ -476,24 +476,34 @@ fn baselines(spec: &Spec, seed: u64) -> Result<Vec<report::Baseline>, String> {
     for &(file, hierarchy, task_name) in &groups {
         let task = super::suggest::task(task_name)?;
         let plan = load_plan(file, hierarchy, &quiet).map_err(|_| format!("`{file}` does not compile"))?;
-        let mut by_name: Vec<(String, Vec<f64>)> = Vec::new();
+        // Each kind's test mean on every fold, kinds in the order first seen.
+        let mut by_kind: Vec<(report::BaselineKind, Vec<f64>)> = Vec::new();
         for &fold in &spec.folds {
             let test = load_envs(&spec.envs, &task, fold, Subset::Test)?;
-            let mut rows = baseline::baselines(&plan, task, &test, seed)?.rows;
+            let mut rows: Vec<(report::BaselineKind, f64)> = Vec::new();
+            for row in baseline::baselines(&plan, task, &test, seed)?.rows {
+                let kind = match row.kind {
+                    baseline::Kind::HandWritten => report::BaselineKind::HandWritten,
+                    baseline::Kind::StandingStill => report::BaselineKind::StandingStill,
+                    baseline::Kind::Random => report::BaselineKind::Random,
+                    // Picked on the test environments themselves: an upper bound for constants
+                    // (the rows hold no other constant).
+                    baseline::Kind::BestConstant | baseline::Kind::Constant => {
+                        report::BaselineKind::BestConstantOnTest
+                    }
+                };
+                rows.push((kind, row.mean));
+            }
             // The best constant as a learner would pick it: on the fold's training
-            // environments, then scored on its test ones. The one picked on the test
-            // environments themselves stays beside it as an upper bound for constants.
+            // environments, then scored on its test ones.
             let train = load_envs(&spec.envs, &task, fold, Subset::Train)?;
             let picked = baseline::best_constant(&plan, task, &train)?;
             let on_test = baseline::constant(&plan, task, &test, &picked)?;
-            for r in rows.iter_mut().filter(|r| r.name == "best constant") {
-                r.name = "best constant on test (upper bound)".into();
-            }
-            rows.push(baseline::Row { name: "best constant on training".into(), ..on_test });
-            for row in rows {
-                match by_name.iter_mut().find(|(n, _)| *n == row.name) {
-                    Some((_, v)) => v.push(row.mean),
-                    None => by_name.push((row.name.clone(), vec![row.mean])),
+            rows.push((report::BaselineKind::BestConstantOnTraining, on_test.mean));
+            for (kind, mean) in rows {
+                match by_kind.iter_mut().find(|(k, _)| *k == kind) {
+                    Some((_, v)) => v.push(mean),
+                    None => by_kind.push((kind, vec![mean])),
                 }
             }
         }
@@ -501,15 +511,16 @@ fn baselines(spec: &Spec, seed: u64) -> Result<Vec<report::Baseline>, String> {
         let several_files = groups.iter().any(|g| g.0 != file || g.1 != hierarchy);
         let several_tasks = groups.iter().any(|g| g.2 != task_name);
         let of_file = std::path::Path::new(file).file_name().map_or(file.into(), |f| f.to_string_lossy());
-        let what = match (several_files, several_tasks, hierarchy) {
-            (true, true, _) => format!(", {of_file} on {task_name}"),
-            (true, false, Some(h)) => format!(", {of_file} ({h})"),
-            (true, false, None) => format!(", {of_file}"),
-            (false, true, _) => format!(", {task_name}"),
+        let of = match (several_files, several_tasks, hierarchy) {
+            (true, true, _) => format!("{of_file} on {task_name}"),
+            (true, false, Some(h)) => format!("{of_file} ({h})"),
+            (true, false, None) => of_file.to_string(),
+            (false, true, _) => task_name.to_string(),
             (false, false, _) => String::new(),
         };
-        for (name, means) in by_name {
-            out.push(report::Baseline { name: format!("{name}{what}"), test: fzb::stats::mean_sd(&means) });
+        for (kind, means) in by_kind {
+            let name = if of.is_empty() { kind.name().to_string() } else { format!("{}, {of}", kind.name()) };
+            out.push(report::Baseline { name, kind, of: of.clone(), test: fzb::stats::mean_sd(&means) });
         }
     }
     Ok(out)

@@ -264,47 +264,22 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         }
     }
     // (`usage`: each behavior's DOA under `--doa`, with the number of decisions.)
-    let (episodes, usage) = if let Some(summary @ RunSummary { run: RunKind::Learn(_), .. }) = &summary {
+    let scored = match &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
-        let scored = load_policy(Path::new(&args.file), summary, task).and_then(|(problem, learners)| {
-            let runs = fzb::rl::evaluate(&problem, &learners, &envs)?;
-            Ok(envs
-                .iter()
-                .zip(runs)
-                .map(|(env, r)| sim::Episode {
-                    env: env.name.clone(),
-                    reward: r.reward,
-                    steps: r.steps,
-                    outcome: r.outcome,
-                })
-                .collect::<Vec<_>>())
-        });
-        match scored {
-            Ok(e) => (e, None),
-            Err(e) => return fail(e),
+        Some(summary @ RunSummary { run: RunKind::Learn(_), .. }) => {
+            score_learned(&args.file, summary, task, &envs)
         }
-    } else {
-        // A .fzb file, or a finished `fzb evolve` run's best-of-run ruleset in its hierarchy.
-        let plan = match &summary {
-            Some(summary) => match load_ruleset(Path::new(&args.file), summary, task) {
-                Ok(p) => p,
-                Err(e) => return fail(e),
-            },
-            None => match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
-                Ok(p) => p,
-                Err(c) => return c,
-            },
-        };
-        super::mismatch::warn(&plan, &task);
-        let scored = if args.doa {
-            sim::doa_usage(&plan, task, &envs).map(|s| (s.episodes, Some((s.usage, s.decisions))))
-        } else {
-            sim::score(&plan, task, &envs).map(|e| (e, None))
-        };
-        match scored {
-            Ok(x) => x,
-            Err(e) => return fail(e),
-        }
+        // A finished `fzb evolve` run: its best-of-run ruleset in its hierarchy.
+        Some(summary) => load_ruleset(Path::new(&args.file), summary, task)
+            .and_then(|plan| score_plan(&plan, task, &envs, args.doa)),
+        None => match load_plan(&args.file, args.hierarchy.as_deref(), &args.diagnostics.output()) {
+            Ok(plan) => score_plan(&plan, task, &envs, args.doa),
+            Err(c) => return c,
+        },
+    };
+    let (episodes, usage) = match scored {
+        Ok(x) => x,
+        Err(e) => return fail(e),
     };
     let mean = sim::mean_reward(&episodes);
     if args.format == ResultFormat::Json {
@@ -341,6 +316,46 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
         }
     }
     ExitCode::SUCCESS
+}
+
+/// Episodes, and each behavior's DOA use with the number of decisions (under `--doa`).
+type Scored = (Vec<sim::Episode>, Option<(Vec<sim::usage::Usage>, u64)>);
+
+/// A finished `fzb learn` run's best-of-run policy, acting greedily, on `envs`.
+fn score_learned(
+    dir: &str,
+    summary: &RunSummary,
+    task: Task,
+    envs: &[sim::env::Environment],
+) -> Result<Scored, String> {
+    let (problem, learners) = load_policy(Path::new(dir), summary, task)?;
+    let runs = fzb::rl::evaluate(&problem, &learners, envs)?;
+    let episodes = envs
+        .iter()
+        .zip(runs)
+        .map(|(env, r)| sim::Episode {
+            env: env.name.clone(),
+            reward: r.reward,
+            steps: r.steps,
+            outcome: r.outcome,
+        })
+        .collect();
+    Ok((episodes, None))
+}
+
+/// A hierarchy's episodes on `envs`, with its DOA use when `doa`.
+fn score_plan(
+    plan: &fzb::plan::Plan,
+    task: Task,
+    envs: &[sim::env::Environment],
+    doa: bool,
+) -> Result<Scored, String> {
+    super::mismatch::warn(plan, &task);
+    if doa {
+        sim::doa_usage(plan, task, envs).map(|s| (s.episodes, Some((s.usage, s.decisions))))
+    } else {
+        sim::score(plan, task, envs).map(|e| (e, None))
+    }
 }
 
 pub fn envs(cmd: &EnvsCommand) -> ExitCode {

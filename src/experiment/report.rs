@@ -62,8 +62,52 @@ pub struct Record {
 /// random or the best constant root DOA policy): mean ± sd over folds of its test reward.
 #[derive(Clone, Debug, Serialize)]
 pub struct Baseline {
+    /// The row's label: the kind's name, then the file or task it is of where the spec has
+    /// several (`best constant on training, ca_gs_ra.fzb on ca-gs-ra-2d`).
     pub name: String,
+    pub kind: BaselineKind,
+    /// The file or task the row is of (empty where the spec has one).
+    pub of: String,
     pub test: (f64, f64),
+}
+
+/// What a baseline row measures; the picture colours its line by this.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaselineKind {
+    HandWritten,
+    StandingStill,
+    Random,
+    /// The best constant root DOA assignment on a fold's training environments (as a learner
+    /// would pick it), scored on its test environments.
+    BestConstantOnTraining,
+    /// The best constant picked on the test environments themselves: an upper bound for
+    /// constant policies.
+    BestConstantOnTest,
+}
+
+impl BaselineKind {
+    /// The row's name, as the report's tables show it.
+    pub fn name(self) -> &'static str {
+        match self {
+            BaselineKind::HandWritten => "hand-written",
+            BaselineKind::StandingStill => "standing still",
+            BaselineKind::Random => "random",
+            BaselineKind::BestConstantOnTraining => "best constant on training",
+            BaselineKind::BestConstantOnTest => "best constant on test (upper bound)",
+        }
+    }
+
+    /// The colour of its line (the Okabe-Ito palette, colour-blind friendly).
+    fn color(self) -> &'static str {
+        match self {
+            BaselineKind::HandWritten => "#000000",
+            BaselineKind::BestConstantOnTraining => "#d55e00",
+            BaselineKind::BestConstantOnTest => "#e69f00",
+            BaselineKind::Random => "#cc79a7",
+            BaselineKind::StandingStill => "#999999",
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -607,24 +651,15 @@ pub fn test_chart(spec: &Spec, records: &[Record], baselines: &[Baseline]) -> St
     let references = baselines
         .iter()
         .map(|b| {
-            let (kind, group) = b.name.split_once(", ").unwrap_or((&b.name, ""));
-            let g = groups.iter().position(|x| *x == group).unwrap_or_else(|| {
-                groups.push(group);
+            let g = groups.iter().position(|x| *x == b.of).unwrap_or_else(|| {
+                groups.push(&b.of);
                 groups.len() - 1
             });
-            let color = match kind {
-                "hand-written" => "#000000",
-                "best constant on training" => "#d55e00",
-                "best constant on test (upper bound)" => "#e69f00",
-                "random" => "#cc79a7",
-                "standing still" => "#999999",
-                _ => PALETTE[5],
-            };
             let dash = ["6 4", "2 3", "10 3 2 3", "12 4", "1 2"][g % 5];
             Reference {
                 name: b.name.replace(".fzb", ""),
                 value: b.test.0,
-                color: color.into(),
+                color: b.kind.color().into(),
                 dash: dash.into(),
             }
         })

@@ -21,10 +21,40 @@ use super::world::Outcome;
 use crate::engine::{Engine, Policy, State};
 use crate::plan::{BehaviorKind, Plan};
 
+/// What a baseline row measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// The hierarchy as written.
+    HandWritten,
+    /// Braking, no turn.
+    StandingStill,
+    /// A seeded random root DOA policy.
+    Random,
+    /// The best constant root DOA assignment on the environments scored.
+    BestConstant,
+    /// One given constant root DOA assignment.
+    Constant,
+}
+
+impl Kind {
+    /// The row's name: `hand-written`, `standing still`, `random`, `best constant`, `constant`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::HandWritten => "hand-written",
+            Kind::StandingStill => "standing still",
+            Kind::Random => "random",
+            Kind::BestConstant => "best constant",
+            Kind::Constant => "constant",
+        }
+    }
+}
+
 /// One baseline's scores.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Row {
-    /// `hand-written`, `standing still`, `random`, `best constant`.
+    pub kind: Kind,
+    /// The kind's name ([`Kind::name`]).
     pub name: String,
     /// For constant rows, the assignment (`child TERM, …`).
     pub detail: String,
@@ -35,10 +65,11 @@ pub struct Row {
 }
 
 impl Row {
-    fn new(name: &str, detail: String, episodes: &[Episode]) -> Row {
+    fn new(kind: Kind, detail: String, episodes: &[Episode]) -> Row {
         let n = |o: Outcome| episodes.iter().filter(|e| e.outcome == o).count();
         Row {
-            name: name.into(),
+            kind,
+            name: kind.name().into(),
             detail,
             mean: super::mean_reward(episodes),
             goals: n(Outcome::Goal),
@@ -64,9 +95,9 @@ pub struct Baselines {
 }
 
 impl Baselines {
-    /// The row called `name`.
-    pub fn row(&self, name: &str) -> Option<&Row> {
-        self.rows.iter().find(|r| r.name == name)
+    /// The row of this kind.
+    pub fn row(&self, kind: Kind) -> Option<&Row> {
+        self.rows.iter().find(|r| r.kind == kind)
     }
 }
 
@@ -184,9 +215,9 @@ pub fn baselines(plan: &Plan, task: Task, envs: &[Environment], seed: u64) -> Re
     let (children, terms, values) = root_doa(plan)?;
     let mut rows = Vec::new();
     let hand = episodes(envs, task, |_| Ok(Box::new(Controller::new(plan.clone())?)))?;
-    rows.push(Row::new("hand-written", String::new(), &hand));
+    rows.push(Row::new(Kind::HandWritten, String::new(), &hand));
     rows.push(Row::new(
-        "standing still",
+        Kind::StandingStill,
         "brake, no turn".into(),
         &episodes(envs, task, |_| Ok(Box::new(StandStill)))?,
     ));
@@ -194,10 +225,10 @@ pub fn baselines(plan: &Plan, task: Task, envs: &[Environment], seed: u64) -> Re
         let rng = ChaCha8Rng::seed_from_u64(seed ^ env.seed);
         Ok(Box::new(with_policy(plan, Box::new(Random { values: values.clone(), rng }))?))
     })?;
-    rows.push(Row::new("random", format!("uniform DOA terms, seed {seed}"), &random));
+    rows.push(Row::new(Kind::Random, format!("uniform DOA terms, seed {seed}"), &random));
     let constants = ranked_constants(plan, task, envs, &children, &terms, &values)?;
     if let Some((_, best)) = constants.first() {
-        rows.push(Row { name: "best constant".into(), ..best.clone() });
+        rows.push(Row { kind: Kind::BestConstant, name: Kind::BestConstant.name().into(), ..best.clone() });
     }
     let constants = constants.into_iter().map(|c| c.1).collect();
     Ok(Baselines {
@@ -268,7 +299,7 @@ fn score_constant(
         children.iter().zip(a).map(|(c, t)| format!("{c} {}", terms[*t])).collect::<Vec<_>>().join(", ");
     let fixed: Vec<f64> = a.iter().map(|t| values[*t]).collect();
     let eps = episodes(envs, task, |_| Ok(Box::new(with_policy(plan, Box::new(Constant(fixed.clone())))?)))?;
-    Ok(Row::new("constant", detail, &eps))
+    Ok(Row::new(Kind::Constant, detail, &eps))
 }
 
 #[cfg(test)]
