@@ -152,6 +152,16 @@ fn a_tiny_spec_end_to_end() {
     assert!(md.contains("seed (table C.13)") && md.contains("| X X X |"), "{md}");
     assert!(md.contains("200 permutations"), "{md}");
     assert!(md.contains("CPU-hours over 4 of 4 runs"), "the campaign's cost: {md}");
+    // Each condition's last snapshot's test reward, beside its best of run's.
+    let summaries: Vec<Value> = ids
+        .lines()
+        .map(|id| {
+            serde_json::from_str(&std::fs::read_to_string(run_dir(&dir, id).join("summary.json")).unwrap())
+                .unwrap()
+        })
+        .collect();
+    assert!(summaries.iter().all(|s| s["last_test"].is_f64()), "every RL run records it");
+    assert!(md.contains("| its validation | last snapshot's test |"), "{md}");
     for row in [
         "hand-written",
         "standing still",

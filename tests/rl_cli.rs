@@ -115,6 +115,21 @@ fn a_composite_run_scores_as_reported_and_is_reported() {
     };
     assert_eq!(outcomes(&crisp), outcomes(&rules));
     assert!((crisp["mean"].as_f64().unwrap() - rules["mean"].as_f64().unwrap()).abs() < 0.01);
+    // The last snapshot's networks (the checkpoint's) score the summary's `last_test`, and on
+    // the validation environments the curve's last point.
+    let last = |subset: &str| -> f64 {
+        let out =
+            ok(&fzb(["score", dir.to_str().unwrap(), "--last", "--subset", subset, "--format", "json"]));
+        serde_json::from_str::<Value>(&out).unwrap()["mean"].as_f64().unwrap()
+    };
+    assert_eq!(last("test").to_bits(), s["last_test"].as_f64().unwrap().to_bits());
+    let curve = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    let final_point = curve.lines().last().unwrap().split(',').collect::<Vec<_>>();
+    assert_eq!(final_point[0], "3000", "{curve}");
+    assert_eq!(last("validation").to_bits(), final_point[3].parse::<f64>().unwrap().to_bits());
+    // --last needs a learn run's checkpoint: a .fzb file is refused, as a usage error.
+    let o = fzb(["score", "examples/ca_gs.fzb", "--task", "ca-gs-2d", "--last"]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
     // A learned run acts through its networks: --doa is refused, as a usage error.
     let o = fzb(["score", dir.to_str().unwrap(), "--doa"]);
     assert_eq!(o.status.code(), Some(2));

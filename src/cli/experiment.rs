@@ -365,9 +365,9 @@ fn sources(arg: &str) -> Result<(Spec, Vec<Planned>), String> {
 
 fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
     let s = RunSummary::read(dir)?;
-    let rules = match &s.run {
-        RunKind::Evolve(e) => Some(e.best_rules.clone()),
-        RunKind::Learn(_) => None,
+    let (rules, last_test) = match &s.run {
+        RunKind::Evolve(e) => (Some(e.best_rules.clone()), None),
+        RunKind::Learn(l) => (None, l.last_test),
     };
     let (file, x, y) = if learns { ("curve.csv", 0, 3) } else { ("generations.csv", 0, 4) };
     let mut curve = Vec::new();
@@ -390,6 +390,7 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
         curve,
         rules,
         weights: None,
+        last_test,
     })
 }
 

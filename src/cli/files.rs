@@ -139,10 +139,21 @@ impl FoldEnvs {
 /// The best-of-run policy of a finished `fzb learn` run directory, rebuilt from its summary
 /// (file, behavior, level, method, encoding) and `best-networks.json`: what `fzb score RUN_DIR`
 /// runs.
+/// Which of a finished `fzb learn` run's networks to load.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Networks {
+    /// The best of run (`best-networks.json`).
+    Best,
+    /// The networks at the end of the run, the last snapshot's (the run directory's
+    /// `checkpoint.json`; a `results/` copy keeps none).
+    Last,
+}
+
 pub(super) fn load_policy(
     dir: &Path,
     summary: &RunSummary,
     task: Task,
+    networks: Networks,
 ) -> Result<(Arc<Problem>, Vec<rl::Learner>), String> {
     let run = summary.learn(dir)?;
     let options = Options {
@@ -160,8 +171,23 @@ pub(super) fn load_policy(
         },
     };
     let problem = Problem::new(&summary.file, &Disk, &summary.behavior, &summary.level, task, &options)?;
-    let learners: Vec<rl::Learner> = serde_json::from_str(&read_run_file(dir, "best-networks.json")?)
-        .map_err(|e| format!("`{}`: {e}", dir.join("best-networks.json").display()))?;
+    let learners: Vec<rl::Learner> = match networks {
+        Networks::Best => serde_json::from_str(&read_run_file(dir, "best-networks.json")?)
+            .map_err(|e| format!("`{}`: {e}", dir.join("best-networks.json").display()))?,
+        Networks::Last => {
+            let path = dir.join("checkpoint.json");
+            let text = super::read::text(&path).map_err(|e| {
+                format!(
+                    "cannot read `{}`: {e} (the last networks are in a run directory's checkpoint; \
+                     a copy under results/ keeps none: its summary's `last_test`, where recorded, is their score)",
+                    path.display()
+                )
+            })?;
+            serde_json::from_str::<rl::run::Checkpoint>(&text)
+                .map_err(|e| format!("`{}` is not a checkpoint: {e}", path.display()))?
+                .learners
+        }
+    };
     if let Err(e) = rl::run::fit(&problem, &learners) {
         return Err(format!(
             "the networks in `{}` do not fit `{}` as it is now (was the file changed since the run?): {e}",

@@ -187,14 +187,16 @@ fn learn(args: &LearnArgs) -> Result<(), String> {
             traces: args.traces,
             actions: problem.actions.len(),
             best_updates: outcome.curve[outcome.best_point].updates,
+            last_test: Some(outcome.last_test),
         }),
     );
     out.finish(&mut summary)?;
     println!(
-        "best of run: {} updates, validation {:.3}, test {:.3}; {} in {}",
+        "best of run: {} updates, validation {:.3}, test {:.3} (the last snapshot's: test {:.3}); {} in {}",
         outcome.curve[outcome.best_point].updates,
         outcome.validation,
         outcome.test,
+        outcome.last_test,
         if exported.is_empty() { "networks".to_string() } else { exported.join(", ") },
         out.dir.display()
     );

@@ -370,6 +370,11 @@ pub(super) struct LearnRun {
     pub actions: usize,
     /// Updates at the best-of-run point.
     pub best_updates: u64,
+    /// The mean test reward of the networks at the end of the run (the last snapshot's), beside
+    /// the best of run's `test`. `None` in summaries written before fzb recorded it (`fzb score
+    /// RUN_DIR --last` measures it from the run's checkpoint).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_test: Option<f64>,
 }
 
 /// What `fzb evolve` records.

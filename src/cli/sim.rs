@@ -6,7 +6,9 @@ use std::process::ExitCode;
 use fzb::sim::{self, Controller, Subset, Task, constants};
 
 use super::diagnostics::{DiagnosticFlags, fail, fail_usage};
-use super::files::{ResultFormat, env_path, load_plan, load_policy, load_ruleset, read_env, write_out};
+use super::files::{
+    Networks, ResultFormat, env_path, load_plan, load_policy, load_ruleset, read_env, write_out,
+};
 use super::run_dir::{RunKind, RunSummary};
 
 #[derive(clap::Args)]
@@ -66,6 +68,10 @@ pub struct ScoreArgs {
     /// not below its threshold).
     #[arg(long)]
     doa: bool,
+    /// For an `fzb learn` run directory: score the networks at the end of the run (the last
+    /// snapshot's, from its `checkpoint.json`) instead of the best of run.
+    #[arg(long)]
+    last: bool,
     /// The environment sets' folder.
     #[arg(long, default_value = "data/envs")]
     envs: String,
@@ -237,6 +243,9 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     if run_dir && args.hierarchy.is_some() {
         eprintln!("warning: --hierarchy is ignored for a run directory (its summary names the hierarchy)");
     }
+    if args.last && !matches!(summary.as_ref().map(|s| &s.run), Some(RunKind::Learn(_))) {
+        return fail_usage("--last scores an `fzb learn` run directory's last networks; this is not one");
+    }
     if let (Some(RunKind::Learn(_)), true) = (summary.as_ref().map(|s| &s.run), args.doa) {
         return fail_usage(
             "--doa measures a .fzb hierarchy's rulesets; a learned run's composites act through its networks",
@@ -267,7 +276,8 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     let scored = match &summary {
         // A finished `fzb learn` run: its best-of-run policy, acting greedily.
         Some(summary @ RunSummary { run: RunKind::Learn(_), .. }) => {
-            score_learned(&args.file, summary, task, &envs)
+            let networks = if args.last { Networks::Last } else { Networks::Best };
+            score_learned(&args.file, summary, task, &envs, networks)
         }
         // A finished `fzb evolve` run: its best-of-run ruleset in its hierarchy.
         Some(summary) => load_ruleset(Path::new(&args.file), summary, task)
@@ -321,14 +331,15 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
 /// Episodes, and each behavior's DOA use with the number of decisions (under `--doa`).
 type Scored = (Vec<sim::Episode>, Option<(Vec<sim::usage::Usage>, u64)>);
 
-/// A finished `fzb learn` run's best-of-run policy, acting greedily, on `envs`.
+/// A finished `fzb learn` run's best-of-run (or last) policy, acting greedily, on `envs`.
 fn score_learned(
     dir: &str,
     summary: &RunSummary,
     task: Task,
     envs: &[sim::env::Environment],
+    networks: Networks,
 ) -> Result<Scored, String> {
-    let (problem, learners) = load_policy(Path::new(dir), summary, task)?;
+    let (problem, learners) = load_policy(Path::new(dir), summary, task, networks)?;
     let runs = fzb::rl::evaluate(&problem, &learners, envs)?;
     let episodes = envs
         .iter()

@@ -56,6 +56,9 @@ pub struct Record {
     /// GE at a level: each child of the evolved composite under the best-of-run ruleset on the
     /// test environments (module doc).
     pub weights: Option<Vec<ChildUse>>,
+    /// RL: the test reward of the run's last snapshot (its summary's `last_test`; absent in
+    /// summaries from before fzb recorded it).
+    pub last_test: Option<f64>,
 }
 
 /// A row of reference scores that learned nothing (the hand-written hierarchy, standing still, a
@@ -123,6 +126,8 @@ pub struct ConditionRow {
     pub effective_runs: usize,
     pub effective_median: Option<f64>,
     pub seconds_per_run: f64,
+    /// Mean ± sd of the last snapshot's test reward, where every run of the condition records it.
+    pub last_test: Option<(f64, f64)>,
 }
 
 /// One child of an evolved composite in one run: its mean DOA and the share of decisions it ran.
@@ -296,6 +301,12 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
                 effective_runs: firsts.len(),
                 effective_median: median(firsts),
                 seconds_per_run: mean_sd(&col(|r| r.seconds)).0,
+                last_test: rs
+                    .iter()
+                    .map(|r| r.last_test)
+                    .collect::<Option<Vec<f64>>>()
+                    .filter(|v| !v.is_empty())
+                    .map(|v| mean_sd(&v)),
             }
         })
         .collect();
@@ -413,8 +424,11 @@ pub fn markdown(r: &Report) -> String {
     let a_id = r.tables.iter().find(|t| seed::table(t).is_some_and(|t| t.kind == "anova"));
     let seed_col = |id: Option<&String>| id.map_or("seed".to_string(), |t| format!("seed (table {t})"));
     let mut s = format!("## {}\n\n", r.title);
+    // The last snapshot's test reward, beside the best of run's, where runs record it.
+    let last = r.conditions.iter().any(|c| c.last_test.is_some());
+    let (last_head, last_rule) = if last { (" last snapshot's test |", " --- |") } else { ("", "") };
     s.push_str(&format!(
-        "| condition | runs | best-of-run test (mean ± sd) | {} | its validation | first validation ≥ {} (median {}) | seconds per run |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+        "| condition | runs | best-of-run test (mean ± sd) | {} | its validation |{last_head} first validation ≥ {} (median {}) | seconds per run |\n| --- | --- | --- | --- | --- |{last_rule} --- | --- |\n",
         seed_col(t_id),
         r.effective,
         r.x
@@ -425,8 +439,9 @@ pub fn markdown(r: &Report) -> String {
             None if c.runs == 0 => "—".into(),
             None => format!("never (0/{} runs)", c.runs),
         };
+        let last_cell = if last { format!(" {} |", opt(c.last_test, pm)) } else { String::new() };
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {first} | {} |\n",
+            "| {} | {} | {} | {} | {} |{last_cell} {first} | {} |\n",
             c.name,
             c.runs,
             pm(c.test),
@@ -436,7 +451,8 @@ pub fn markdown(r: &Report) -> String {
         ));
     }
     for b in &r.baselines {
-        s.push_str(&format!("| {} (baseline) | — | {} | — | — | — | — |\n", b.name, pm(b.test)));
+        let last_cell = if last { " — |" } else { "" };
+        s.push_str(&format!("| {} (baseline) | — | {} | — | — |{last_cell} — | — |\n", b.name, pm(b.test)));
     }
     s.push_str(&format!(
         "\nPaired t-tests of the fold means (Bonferroni × {}):\n\n| A | A (fold means) | B | B (fold means) | folds | p (fzb) | {} p | effect (fzb) | effect (seed) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",

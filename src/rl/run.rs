@@ -77,6 +77,10 @@ pub struct Outcome {
     pub validation: f64,
     pub test: f64,
     pub test_episodes: Vec<episode::Run>,
+    /// The mean test reward of the networks at the end of the run (the last snapshot's: the
+    /// budget stops the run at it), beside the best of run's: how much picking the best of run
+    /// on the validation environments gains, or overfits, on the test ones.
+    pub last_test: f64,
 }
 
 /// New networks for a problem: one learner per module, `actions` networks each.
@@ -236,6 +240,7 @@ pub fn run(
     on_checkpoint(&cp);
     let (best_point, best) = cp.best.clone().ok_or("the run saved no policy")?;
     let test_episodes = evaluate(problem, &best, test)?;
+    let last_test = mean(evaluate(problem, &cp.learners, test)?.iter().map(|r| r.reward));
     Ok(Outcome {
         curve: cp.curve.clone(),
         best_point,
@@ -243,5 +248,6 @@ pub fn run(
         test: mean(test_episodes.iter().map(|r| r.reward)),
         best,
         test_episodes,
+        last_test,
     })
 }
