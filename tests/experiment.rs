@@ -161,7 +161,12 @@ fn a_tiny_spec_end_to_end() {
         })
         .collect();
     assert!(summaries.iter().all(|s| s["last_test"].is_f64()), "every RL run records it");
-    assert!(md.contains("| its validation | last snapshot's test |"), "{md}");
+    assert!(md.contains("| its validation | last snapshot's test (p against best of run) |"), "{md}");
+    assert_eq!(
+        md.matches(" (p ").count(),
+        1 + 2,
+        "the header, and each condition's p against its best of run: {md}"
+    );
     for row in [
         "hand-written",
         "standing still",

@@ -29,7 +29,7 @@ use super::seed::{self, SeedP};
 use super::{Spec, slug};
 use crate::chart::strip::{Reference, Row, Strip};
 use crate::chart::{Chart, PALETTE, Series};
-use crate::stats::{Anova, bonferroni, mean_sd, paired_t_test, randomized_two_way};
+use crate::stats::{Anova, bonferroni, mean_sd, paired_t, paired_t_test, randomized_two_way};
 
 /// The most snapshots an ANOVA reads per curve.
 pub const ANOVA_POINTS: usize = 50;
@@ -128,6 +128,9 @@ pub struct ConditionRow {
     pub seconds_per_run: f64,
     /// Mean ± sd of the last snapshot's test reward, where every run of the condition records it.
     pub last_test: Option<(f64, f64)>,
+    /// The paired t-test's p of the last snapshots against the best of run (fold means,
+    /// Bonferroni-adjusted by the number of conditions tested so).
+    pub last_test_p: Option<f64>,
 }
 
 /// One child of an evolved composite in one run: its mean DOA and the share of decisions it ran.
@@ -219,13 +222,31 @@ fn seed_table<'a>(spec: &Spec, kind: &str) -> Option<&'a seed::Table> {
 
 /// Each fold's mean test reward of condition `k`.
 fn fold_means(records: &[Record], k: usize) -> BTreeMap<usize, f64> {
+    fold_means_of(records, k, |r| r.test)
+}
+
+/// Each fold's mean of `value` over condition `k`'s runs.
+fn fold_means_of(records: &[Record], k: usize, value: impl Fn(&Record) -> f64) -> BTreeMap<usize, f64> {
     let mut f: BTreeMap<usize, (f64, usize)> = BTreeMap::new();
     for r in records.iter().filter(|r| r.condition == k) {
         let e = f.entry(r.fold).or_insert((0.0, 0));
-        e.0 += r.test;
+        e.0 += value(r);
         e.1 += 1;
     }
     f.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect()
+}
+
+/// The paired t-test (by fold, as the comparisons) of condition `k`'s last snapshots against
+/// its best of run on test, unadjusted; `None` unless every run records its last snapshot.
+fn last_against_best(records: &[Record], k: usize) -> Option<f64> {
+    let rs = records.iter().filter(|r| r.condition == k);
+    if rs.clone().next().is_none() || rs.clone().any(|r| r.last_test.is_none()) {
+        return None;
+    }
+    let last: Vec<f64> =
+        fold_means_of(records, k, |r| r.last_test.unwrap_or(f64::NAN)).into_values().collect();
+    let best: Vec<f64> = fold_means(records, k).into_values().collect();
+    paired_t(&last, &best)
 }
 
 /// The value of `curve` at `x`: its latest point at or before `x` (the first if none is).
@@ -307,8 +328,14 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
                     .collect::<Option<Vec<f64>>>()
                     .filter(|v| !v.is_empty())
                     .map(|v| mean_sd(&v)),
+                last_test_p: last_against_best(records, k),
             }
         })
+        .collect();
+    let tested = conditions.iter().filter(|c| c.last_test_p.is_some()).count();
+    let conditions: Vec<ConditionRow> = conditions
+        .into_iter()
+        .map(|c| ConditionRow { last_test_p: c.last_test_p.map(|p| bonferroni(p, tested)), ..c })
         .collect();
     let m = spec.comparisons.len();
     let comparisons = spec
@@ -426,7 +453,8 @@ pub fn markdown(r: &Report) -> String {
     let mut s = format!("## {}\n\n", r.title);
     // The last snapshot's test reward, beside the best of run's, where runs record it.
     let last = r.conditions.iter().any(|c| c.last_test.is_some());
-    let (last_head, last_rule) = if last { (" last snapshot's test |", " --- |") } else { ("", "") };
+    let (last_head, last_rule) =
+        if last { (" last snapshot's test (p against best of run) |", " --- |") } else { ("", "") };
     s.push_str(&format!(
         "| condition | runs | best-of-run test (mean ± sd) | {} | its validation |{last_head} first validation ≥ {} (median {}) | seconds per run |\n| --- | --- | --- | --- | --- |{last_rule} --- | --- |\n",
         seed_col(t_id),
@@ -439,7 +467,11 @@ pub fn markdown(r: &Report) -> String {
             None if c.runs == 0 => "—".into(),
             None => format!("never (0/{} runs)", c.runs),
         };
-        let last_cell = if last { format!(" {} |", opt(c.last_test, pm)) } else { String::new() };
+        let last_cell = match (last, c.last_test, c.last_test_p) {
+            (false, ..) => String::new(),
+            (true, Some(t), Some(p)) => format!(" {} (p {p:.2}) |", pm(t)),
+            (true, t, _) => format!(" {} |", opt(t, pm)),
+        };
         s.push_str(&format!(
             "| {} | {} | {} | {} | {} |{last_cell} {first} | {} |\n",
             c.name,
@@ -687,4 +719,45 @@ pub fn test_chart(spec: &Spec, records: &[Record], baselines: &[Baseline]) -> St
         references,
     }
     .svg()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(fold: usize, seed: u64, test: f64, last: Option<f64>) -> Record {
+        Record {
+            condition: 0,
+            fold,
+            seed,
+            validation: 0.0,
+            test,
+            seconds: 1.0,
+            cpu_seconds: None,
+            curve: Vec::new(),
+            rules: None,
+            weights: None,
+            last_test: last,
+        }
+    }
+
+    #[test]
+    fn the_last_snapshot_is_tested_against_the_best_of_run_by_fold() {
+        // Fold means: best 1, 2, 3; last 2, 4, 3 (fold 1's two runs average 4). Differences
+        // 1, 2, 0: mean 1, sd 1, t = √3 with 2 degrees of freedom, two-sided p = 1 − t/√(t² + 2).
+        let rs = [
+            run(0, 1, 1.0, Some(2.0)),
+            run(1, 1, 1.0, Some(3.0)),
+            run(1, 2, 3.0, Some(5.0)),
+            run(2, 1, 3.0, Some(3.0)),
+        ];
+        let t = 3f64.sqrt();
+        let p = last_against_best(&rs, 0).unwrap();
+        assert!((p - (1.0 - t / (t * t + 2.0).sqrt())).abs() < 1e-12, "{p}");
+        // Not tested unless every run of the condition records its last snapshot.
+        let mut partial = rs.clone();
+        partial[2].last_test = None;
+        assert_eq!(last_against_best(&partial, 0), None);
+        assert_eq!(last_against_best(&rs, 1), None, "a condition without runs");
+    }
 }
