@@ -487,10 +487,10 @@ fn baselines(spec: &Spec, seed: u64) -> Result<Vec<report::Baseline>, String> {
                     baseline::Kind::HandWritten => report::BaselineKind::HandWritten,
                     baseline::Kind::StandingStill => report::BaselineKind::StandingStill,
                     baseline::Kind::Random => report::BaselineKind::Random,
-                    // Picked on the test environments themselves: an upper bound for constants
-                    // (the rows hold no other constant).
-                    baseline::Kind::BestConstant | baseline::Kind::Constant => {
-                        report::BaselineKind::BestConstantOnTest
+                    // Picked on the test environments themselves: an upper bound for constants.
+                    baseline::Kind::BestConstant => report::BaselineKind::BestConstantOnTest,
+                    baseline::Kind::Constant => {
+                        return Err("a baseline row of one given constant has no report kind".into());
                     }
                 };
                 rows.push((kind, row.mean));

@@ -136,9 +136,6 @@ impl FoldEnvs {
     }
 }
 
-/// The best-of-run policy of a finished `fzb learn` run directory, rebuilt from its summary
-/// (file, behavior, level, method, encoding) and `best-networks.json`: what `fzb score RUN_DIR`
-/// runs.
 /// Which of a finished `fzb learn` run's networks to load.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Networks {
@@ -149,6 +146,8 @@ pub(super) enum Networks {
     Last,
 }
 
+/// A policy of a finished `fzb learn` run directory, rebuilt from its summary (file, behavior,
+/// level, method, encoding) and its `networks`: what `fzb score RUN_DIR [--last]` runs.
 pub(super) fn load_policy(
     dir: &Path,
     summary: &RunSummary,
@@ -183,9 +182,19 @@ pub(super) fn load_policy(
                     path.display()
                 )
             })?;
-            serde_json::from_str::<rl::run::Checkpoint>(&text)
-                .map_err(|e| format!("`{}` is not a checkpoint: {e}", path.display()))?
-                .learners
+            let cp = serde_json::from_str::<rl::run::Checkpoint>(&text)
+                .map_err(|e| format!("`{}` is not a checkpoint: {e}", path.display()))?;
+            // The checkpoint must be this run's, at its end.
+            let done = cp.learners.first().is_some_and(|l| l.updates >= cp.config.updates);
+            if cp.config.seed != summary.seed || cp.config.updates != run.updates || !done {
+                return Err(format!(
+                    "`{}` is not the checkpoint of the finished run its summary describes (seed {}, {} updates)",
+                    path.display(),
+                    summary.seed,
+                    run.updates
+                ));
+            }
+            cp.learners
         }
     };
     if let Err(e) = rl::run::fit(&problem, &learners) {

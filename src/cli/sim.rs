@@ -44,8 +44,9 @@ pub struct SimulateArgs {
 #[derive(clap::Args)]
 pub struct ScoreArgs {
     /// The hierarchy's .fzb file, or a finished run directory: an `fzb learn` run's best-of-run
-    /// policy, as learned (greedy on the networks), or an `fzb evolve` run's best-of-run ruleset
-    /// (`best_rules` in its summary) in the hierarchy it evolved in.
+    /// policy (or with `--last` its last snapshot's), as learned (greedy on the networks), or an
+    /// `fzb evolve` run's best-of-run ruleset (`best_rules` in its summary) in the hierarchy it
+    /// evolved in.
     file: String,
     /// The hierarchy to run (default: the first the file itself declares).
     #[arg(long)]
@@ -274,7 +275,7 @@ pub fn score(args: &ScoreArgs) -> ExitCode {
     }
     // (`usage`: each behavior's DOA under `--doa`, with the number of decisions.)
     let scored = match &summary {
-        // A finished `fzb learn` run: its best-of-run policy, acting greedily.
+        // A finished `fzb learn` run: its best-of-run (or last) policy, acting greedily.
         Some(summary @ RunSummary { run: RunKind::Learn(_), .. }) => {
             let networks = if args.last { Networks::Last } else { Networks::Best };
             score_learned(&args.file, summary, task, &envs, networks)
