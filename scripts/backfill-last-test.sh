@@ -70,7 +70,7 @@ for spec in "$@"; do
         fi
         mean=$(mean_of "$dir" --last) || mean=""
         [ -n "$mean" ] || { echo "$id: scoring the last networks failed; left alone" >&2; refused=$((refused + 1)); continue; }
-        grep -q '"last_test"' "$summary" || add_line "$summary" "$mean"
+        add_line "$summary" "$mean"
         [ -f "$kept/summary.json" ] && add_line "$kept/summary.json" "$mean"
         done_=$((done_ + 1))
     done

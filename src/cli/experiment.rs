@@ -483,16 +483,8 @@ fn baselines(spec: &Spec, seed: u64) -> Result<Vec<report::Baseline>, String> {
             let test = load_envs(&spec.envs, &task, fold, Subset::Test)?;
             let mut rows: Vec<(report::BaselineKind, f64)> = Vec::new();
             for row in baseline::baselines(&plan, task, &test, seed)?.rows {
-                let kind = match row.kind {
-                    baseline::Kind::HandWritten => report::BaselineKind::HandWritten,
-                    baseline::Kind::StandingStill => report::BaselineKind::StandingStill,
-                    baseline::Kind::Random => report::BaselineKind::Random,
-                    // Picked on the test environments themselves: an upper bound for constants.
-                    baseline::Kind::BestConstant => report::BaselineKind::BestConstantOnTest,
-                    baseline::Kind::Constant => {
-                        return Err("a baseline row of one given constant has no report kind".into());
-                    }
-                };
+                let kind = report::BaselineKind::of_test_row(row.kind)
+                    .ok_or("a baseline row of one given constant has no report kind")?;
                 rows.push((kind, row.mean));
             }
             // The best constant as a learner would pick it: on the fold's training

@@ -29,6 +29,7 @@ use super::seed::{self, SeedP};
 use super::{Spec, slug};
 use crate::chart::strip::{Reference, Row, Strip};
 use crate::chart::{Chart, PALETTE, Series};
+use crate::sim::baseline;
 use crate::stats::{Anova, bonferroni, mean_sd, paired_t, paired_t_test, randomized_two_way};
 
 /// The most snapshots an ANOVA reads per curve.
@@ -90,12 +91,25 @@ pub enum BaselineKind {
 }
 
 impl BaselineKind {
+    /// The report's kind of a row of `sim::baseline::baselines` on a fold's test environments
+    /// (its best constant was picked on them: the upper bound); `None` for a row of one given
+    /// constant, which the report does not show.
+    pub fn of_test_row(kind: baseline::Kind) -> Option<BaselineKind> {
+        match kind {
+            baseline::Kind::HandWritten => Some(BaselineKind::HandWritten),
+            baseline::Kind::StandingStill => Some(BaselineKind::StandingStill),
+            baseline::Kind::Random => Some(BaselineKind::Random),
+            baseline::Kind::BestConstant => Some(BaselineKind::BestConstantOnTest),
+            baseline::Kind::Constant => None,
+        }
+    }
+
     /// The row's name, as the report's tables show it.
     pub fn name(self) -> &'static str {
         match self {
-            BaselineKind::HandWritten => "hand-written",
-            BaselineKind::StandingStill => "standing still",
-            BaselineKind::Random => "random",
+            BaselineKind::HandWritten => baseline::Kind::HandWritten.name(),
+            BaselineKind::StandingStill => baseline::Kind::StandingStill.name(),
+            BaselineKind::Random => baseline::Kind::Random.name(),
             BaselineKind::BestConstantOnTraining => "best constant on training",
             BaselineKind::BestConstantOnTest => "best constant on test (upper bound)",
         }
@@ -222,31 +236,30 @@ fn seed_table<'a>(spec: &Spec, kind: &str) -> Option<&'a seed::Table> {
 
 /// Each fold's mean test reward of condition `k`.
 fn fold_means(records: &[Record], k: usize) -> BTreeMap<usize, f64> {
-    fold_means_of(records, k, |r| r.test)
+    fold_means_of(records, k, |r| Some(r.test)).unwrap_or_default()
 }
 
-/// Each fold's mean of `value` over condition `k`'s runs.
-fn fold_means_of(records: &[Record], k: usize, value: impl Fn(&Record) -> f64) -> BTreeMap<usize, f64> {
+/// Each fold's mean of `value` over condition `k`'s runs; `None` if a run has no value.
+fn fold_means_of(
+    records: &[Record],
+    k: usize,
+    value: impl Fn(&Record) -> Option<f64>,
+) -> Option<BTreeMap<usize, f64>> {
     let mut f: BTreeMap<usize, (f64, usize)> = BTreeMap::new();
     for r in records.iter().filter(|r| r.condition == k) {
         let e = f.entry(r.fold).or_insert((0.0, 0));
-        e.0 += value(r);
+        e.0 += value(r)?;
         e.1 += 1;
     }
-    f.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect()
+    Some(f.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect())
 }
 
 /// The paired t-test (by fold, as the comparisons) of condition `k`'s last snapshots against
 /// its best of run on test, unadjusted; `None` unless every run records its last snapshot.
 fn last_against_best(records: &[Record], k: usize) -> Option<f64> {
-    let rs = records.iter().filter(|r| r.condition == k);
-    if rs.clone().next().is_none() || rs.clone().any(|r| r.last_test.is_none()) {
-        return None;
-    }
-    let last: Vec<f64> =
-        fold_means_of(records, k, |r| r.last_test.unwrap_or(f64::NAN)).into_values().collect();
-    let best: Vec<f64> = fold_means(records, k).into_values().collect();
-    paired_t(&last, &best)
+    let last = fold_means_of(records, k, |r| r.last_test)?;
+    let best = fold_means(records, k);
+    paired_t(&last.into_values().collect::<Vec<_>>(), &best.into_values().collect::<Vec<_>>())
 }
 
 /// The value of `curve` at `x`: its latest point at or before `x` (the first if none is).
@@ -302,7 +315,7 @@ fn direction(a: &str, b: &str, ma: f64, mb: f64, significant: Option<bool>) -> S
 pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_seed: u64) -> Report {
     let t_table = seed_table(spec, "t-test");
     let a_table = seed_table(spec, "anova");
-    let conditions: Vec<ConditionRow> = spec
+    let mut conditions: Vec<ConditionRow> = spec
         .conditions
         .iter()
         .enumerate()
@@ -333,10 +346,9 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         })
         .collect();
     let tested = conditions.iter().filter(|c| c.last_test_p.is_some()).count();
-    let conditions: Vec<ConditionRow> = conditions
-        .into_iter()
-        .map(|c| ConditionRow { last_test_p: c.last_test_p.map(|p| bonferroni(p, tested)), ..c })
-        .collect();
+    for c in &mut conditions {
+        c.last_test_p = c.last_test_p.map(|p| bonferroni(p, tested));
+    }
     let m = spec.comparisons.len();
     let comparisons = spec
         .comparisons
