@@ -167,6 +167,10 @@ fn a_tiny_spec_end_to_end() {
         1 + 2,
         "the header, and each condition's p against its best of run: {md}"
     );
+    assert!(
+        md.contains("fold means against the best of run's, Bonferroni × 2 (the conditions tested)"),
+        "{md}"
+    );
     for row in [
         "hand-written",
         "standing still",

@@ -498,6 +498,12 @@ pub fn markdown(r: &Report) -> String {
         let last_cell = if last { " — |" } else { "" };
         s.push_str(&format!("| {} (baseline) | — | {} | — | — |{last_cell} — | — |\n", b.name, pm(b.test)));
     }
+    let tested = r.conditions.iter().filter(|c| c.last_test_p.is_some()).count();
+    if tested > 0 {
+        s.push_str(&format!(
+            "\nThe last snapshot's p: a paired t-test of its fold means against the best of run's, Bonferroni × {tested} (the conditions tested).\n"
+        ));
+    }
     s.push_str(&format!(
         "\nPaired t-tests of the fold means (Bonferroni × {}):\n\n| A | A (fold means) | B | B (fold means) | folds | p (fzb) | {} p | effect (fzb) | effect (seed) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
         r.comparisons.len(),
