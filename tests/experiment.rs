@@ -90,7 +90,7 @@ fn fingerprint(base: &Path, run: &Path) -> Vec<(String, String)> {
         let text = text.replace(base.to_str().unwrap(), "BASE");
         let text = if name.ends_with(".json") && name != "best-networks.json" {
             let mut v: Value = serde_json::from_str(&text).unwrap();
-            for k in ["seconds", "cpu_seconds", "segments", "resumed"] {
+            for k in ["seconds", "cpu_seconds", "segments", "cpu_segments", "resumed"] {
                 v.as_object_mut().unwrap().remove(k);
             }
             v.to_string()
@@ -259,6 +259,11 @@ fn a_killed_campaign_resumes_to_the_same_bytes() {
     let marker: Value =
         serde_json::from_str(&std::fs::read_to_string(first.join("complete.json")).unwrap()).unwrap();
     assert_eq!(marker["resumed"], true, "the killed run continued from its checkpoint");
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(first.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["cpu_segments"].as_array().map(Vec::len), Some(2), "{summary}");
+    assert_eq!(marker["cpu_seconds"], summary["cpu_seconds"], "the marker counts both processes' CPU time");
+    assert_eq!(marker["cpu_all_segments"], true);
     for id in ["full-f0-s1", "full-f1-s1", "small-f0-s1", "small-f1-s1"] {
         let (a, b) = (fingerprint(&dir, &run_dir(&dir, id)), fingerprint(&whole, &run_dir(&whole, id)));
         for ((name, x), (_, y)) in a.iter().zip(&b) {

@@ -64,12 +64,18 @@ fn lock_is_free(dir: &Path) -> bool {
     take_lock(dir).is_some()
 }
 
-/// Checks that the summary's `seconds` is the sum of its `segments`; returns how many there are.
+/// Checks that the summary's `seconds` is the sum of its `segments`, and `cpu_seconds` of its
+/// `cpu_segments`, one per segment; returns how many there are.
 fn seconds_are_segments(dir: &Path) -> usize {
     let s = summary(dir);
-    let segments: Vec<f64> = s["segments"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let numbers =
+        |k: &str| -> Vec<f64> { s[k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect() };
+    let (segments, cpu) = (numbers("segments"), numbers("cpu_segments"));
     assert!(segments.iter().all(|x| *x > 0.0), "{segments:?}");
+    assert!(cpu.iter().all(|x| *x > 0.0), "{cpu:?}");
     assert_eq!(s["seconds"].as_f64().unwrap(), segments.iter().sum::<f64>());
+    assert_eq!(cpu.len(), segments.len(), "a CPU time per process");
+    assert_eq!(s["cpu_seconds"].as_f64().unwrap(), cpu.iter().sum::<f64>());
     segments.len()
 }
 

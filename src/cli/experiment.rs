@@ -252,12 +252,15 @@ fn run_cmd(args: &RunArgs) -> Result<ExitCode, String> {
     if code != ExitCode::SUCCESS {
         return Err(format!("run `{}` failed (its directory `{}` keeps what it wrote)", run.id, run.dir));
     }
+    // CPU time of the run (user + system, every thread): over all its processes, as its summary
+    // sums them; this process's alone for a run resumed from before fzb recorded them.
+    let all_segments = RunSummary::read(&dir).ok().and_then(|s| s.cpu_seconds);
     let marker = serde_json::json!({
         "experiment": spec.name, "id": run.id, "index": run.index,
         "command": std::iter::once("fzb".to_string()).chain(spec.command(run, false)).collect::<Vec<_>>(),
         "resumed": resume, "seconds": started.elapsed().as_secs_f64(),
-        // CPU time of this process (the run is in-process: user + system, every thread).
-        "cpu_seconds": cpu.elapsed().as_secs_f64(),
+        "cpu_seconds": all_segments.unwrap_or_else(|| cpu.elapsed().as_secs_f64()),
+        "cpu_all_segments": all_segments.is_some(),
     });
     let marker = format!("{marker:#}\n");
     if let Some(results) = &spec.results {
@@ -365,6 +368,7 @@ fn sources(arg: &str) -> Result<(Spec, Vec<Planned>), String> {
 
 fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
     let s = RunSummary::read(dir)?;
+    let (cpu_seconds, cpu_last_process_only) = cpu_seconds(dir);
     let (rules, last_test) = match &s.run {
         RunKind::Evolve(e) => (Some(e.best_rules.clone()), None),
         RunKind::Learn(l) => (None, l.last_test),
@@ -386,7 +390,8 @@ fn record(run: &Run, dir: &Path, learns: bool) -> Result<Record, String> {
         validation: s.validation,
         test: s.test,
         seconds: s.seconds,
-        cpu_seconds: cpu_seconds(dir),
+        cpu_seconds,
+        cpu_last_process_only,
         curve,
         rules,
         weights: None,
@@ -454,11 +459,18 @@ fn weights(spec: &Spec, records: &mut [Record]) {
     }
 }
 
-/// The CPU seconds `complete.json` recorded for a run, when it has them (older markers do not).
-fn cpu_seconds(dir: &Path) -> Option<f64> {
-    let text = read_run_file(dir, COMPLETE).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    v.get("cpu_seconds")?.as_f64()
+/// The CPU seconds `complete.json` recorded for a run, when it has them (older markers do not),
+/// and whether they are its last process's only: a run resumed before fzb summed them over
+/// processes.
+fn cpu_seconds(dir: &Path) -> (Option<f64>, bool) {
+    let Some(v) =
+        read_run_file(dir, COMPLETE).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    else {
+        return (None, false);
+    };
+    let resumed = v.get("resumed").and_then(|r| r.as_bool()).unwrap_or(false);
+    let all = v.get("cpu_all_segments").and_then(|r| r.as_bool()).unwrap_or(false);
+    (v.get("cpu_seconds").and_then(|c| c.as_f64()), resumed && !all)
 }
 
 /// The baselines of `fzb::sim::baseline` for each distinct file, hierarchy and task of the

@@ -8,7 +8,8 @@
 //! starts over); a file is written to a temporary file in the same directory, synced and renamed
 //! over its name, so a killed run never leaves half a file and a symlink planted there is
 //! replaced, never followed; `seconds` in the summary is the sum of the `segments`, one per
-//! process that worked on the run (each counted up to its last checkpoint or the end).
+//! process that worked on the run (each counted up to its last checkpoint or the end), and
+//! `cpu_seconds` the sum of their CPU times (`cpu_segments`, counted the same way).
 
 use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
@@ -133,8 +134,12 @@ pub(super) struct RunDir {
     _lock: File,
     reuse: Reuse,
     started: Instant,
+    /// This process's CPU time when it opened the run.
+    cpu_started: cpu_time::ProcessTime,
     /// Seconds of the processes that worked on the run before this one.
     earlier: Vec<f64>,
+    /// Their CPU seconds (fewer than `earlier` for runs begun before fzb recorded them).
+    earlier_cpu: Vec<f64>,
 }
 
 /// Whether a leftover in the directory is the lock or a temporary file of [`write_atomic`].
@@ -145,6 +150,9 @@ fn is_bookkeeping(name: &str) -> bool {
 #[derive(Serialize, Deserialize)]
 struct Segments {
     segments: Vec<f64>,
+    /// CPU seconds of the same processes (absent in files from before fzb recorded them).
+    #[serde(default)]
+    cpu: Vec<f64>,
 }
 
 impl RunDir {
@@ -190,15 +198,20 @@ impl RunDir {
             Reuse::Resume => {}
         }
         let earlier = match (reuse, super::read::text(dir.join(SEGMENTS))) {
-            (Reuse::Resume, Ok(text)) => {
-                serde_json::from_str::<Segments>(&text)
-                    .map_err(|e| format!("`{}`: {e}", dir.join(SEGMENTS).display()))?
-                    .segments
-            }
+            (Reuse::Resume, Ok(text)) => serde_json::from_str::<Segments>(&text)
+                .map_err(|e| format!("`{}`: {e}", dir.join(SEGMENTS).display()))?,
             // A run from before segments were recorded counts this process only.
-            _ => Vec::new(),
+            _ => Segments { segments: Vec::new(), cpu: Vec::new() },
         };
-        Ok(RunDir { dir, _lock: lock, reuse, started: Instant::now(), earlier })
+        Ok(RunDir {
+            dir,
+            _lock: lock,
+            reuse,
+            started: Instant::now(),
+            cpu_started: cpu_time::ProcessTime::now(),
+            earlier: earlier.segments,
+            earlier_cpu: earlier.cpu,
+        })
     }
 
     /// The checkpoint to continue from, when the run resumes.
@@ -220,7 +233,8 @@ impl RunDir {
         let json = serde_json::to_string(checkpoint).expect("checkpoints serialise");
         self.write(CHECKPOINT, &json).map_err(|e| format!("cannot save the checkpoint: {e}"))?;
         let segments =
-            serde_json::to_string(&Segments { segments: self.segments() }).expect("numbers serialise");
+            serde_json::to_string(&Segments { segments: self.segments(), cpu: self.cpu_segments() })
+                .expect("numbers serialise");
         self.write(SEGMENTS, &segments)
     }
 
@@ -230,10 +244,14 @@ impl RunDir {
         write_atomic(&path, text.as_bytes()).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
     }
 
-    /// Writes `summary.json`, the run's last file, with `seconds` and `segments` filled in.
+    /// Writes `summary.json`, the run's last file, with `seconds`, `segments`, `cpu_seconds`
+    /// (when every segment's CPU time is known) and `cpu_segments` filled in.
     pub fn finish(&self, summary: &mut RunSummary) -> Result<(), String> {
         summary.segments = self.segments();
         summary.seconds = summary.segments.iter().sum();
+        summary.cpu_segments = self.cpu_segments();
+        summary.cpu_seconds =
+            (summary.cpu_segments.len() == summary.segments.len()).then(|| summary.cpu_segments.iter().sum());
         self.write(SUMMARY, &(serde_json::to_string_pretty(summary).expect("summaries serialise") + "\n"))
     }
 
@@ -245,6 +263,13 @@ impl RunDir {
     fn segments(&self) -> Vec<f64> {
         let mut s = self.earlier.clone();
         s.push(self.started.elapsed().as_secs_f64());
+        s
+    }
+
+    /// The earlier processes' CPU seconds (those recorded) and this one's so far.
+    fn cpu_segments(&self) -> Vec<f64> {
+        let mut s = self.earlier_cpu.clone();
+        s.push(self.cpu_started.elapsed().as_secs_f64());
         s
     }
 }
@@ -334,6 +359,13 @@ pub(super) struct RunSummary {
     /// Seconds of each process that worked on the run (the first, then one per `--resume`).
     #[serde(default)]
     pub segments: Vec<f64>,
+    /// CPU seconds of the run (user + system, every thread): the sum of `cpu_segments`, when
+    /// they cover every segment (not for runs resumed from before fzb recorded them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_seconds: Option<f64>,
+    /// CPU seconds of each process that worked on the run, as `segments`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cpu_segments: Vec<f64>,
     /// What only one runner records.
     #[serde(flatten)]
     pub run: RunKind,
@@ -414,6 +446,8 @@ impl RunSummary {
             test,
             seconds: 0.0,
             segments: Vec::new(),
+            cpu_seconds: None,
+            cpu_segments: Vec::new(),
             run,
         }
     }

@@ -48,8 +48,11 @@ pub struct Record {
     pub validation: f64,
     pub test: f64,
     pub seconds: f64,
-    /// CPU seconds of the run's process, from `complete.json` (absent in older markers).
+    /// CPU seconds of the run, from `complete.json` (absent in older markers).
     pub cpu_seconds: Option<f64>,
+    /// Whether they are the last process's only (a run resumed before fzb summed them over the
+    /// processes that worked on it): the run cost more.
+    pub cpu_last_process_only: bool,
     /// (updates or generation, validation reward), in x order.
     pub curve: Vec<(f64, f64)>,
     /// GE: the best-of-run ruleset (the evolved composite's rules, as the run's summary holds them).
@@ -216,12 +219,58 @@ pub struct Report {
     pub comparisons: Vec<ComparisonRow>,
     pub baselines: Vec<Baseline>,
     pub weights: Vec<WeightRow>,
+    pub cost: Cost,
+}
+
+/// What the finished runs cost.
+#[derive(Clone, Debug, Serialize)]
+pub struct Cost {
     /// Wall-clock seconds of the runs, summed.
     pub run_seconds: f64,
-    /// CPU seconds of the runs that recorded them, summed, and how many did.
+    /// CPU seconds of the runs that recorded them, summed, and how many did; how many of those
+    /// recorded their last process's only (the sum is then a lower bound).
     pub cpu_seconds: f64,
     pub cpu_runs: usize,
+    pub cpu_last_process_only: usize,
     pub runs: usize,
+}
+
+impl Cost {
+    pub fn of(records: &[Record]) -> Cost {
+        Cost {
+            run_seconds: records.iter().map(|r| r.seconds).sum(),
+            cpu_seconds: records.iter().filter_map(|r| r.cpu_seconds).sum(),
+            cpu_runs: records.iter().filter(|r| r.cpu_seconds.is_some()).count(),
+            cpu_last_process_only: records
+                .iter()
+                .filter(|r| r.cpu_seconds.is_some() && r.cpu_last_process_only)
+                .count(),
+            runs: records.len(),
+        }
+    }
+
+    /// The report's cost line (empty without runs).
+    pub fn markdown(&self) -> String {
+        if self.runs == 0 {
+            return String::new();
+        }
+        let (at_least, partial) = match self.cpu_last_process_only {
+            0 => ("", String::new()),
+            n => (
+                "at least ",
+                format!(
+                    "; {n} of them were resumed before fzb summed CPU time over a run's processes and count their last process only"
+                ),
+            ),
+        };
+        format!(
+            "\nCost: {at_least}{:.2} CPU-hours over {} of {} runs (CPU time from each run's `complete.json`{partial}), {:.2} wall-clock hours summed over all runs.\n",
+            self.cpu_seconds / 3600.0,
+            self.cpu_runs,
+            self.runs,
+            self.run_seconds / 3600.0
+        )
+    }
 }
 
 fn median(mut xs: Vec<f64>) -> Option<f64> {
@@ -438,10 +487,7 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         comparisons,
         baselines,
         weights,
-        run_seconds: records.iter().map(|r| r.seconds).sum(),
-        cpu_seconds: records.iter().filter_map(|r| r.cpu_seconds).sum(),
-        cpu_runs: records.iter().filter(|r| r.cpu_seconds.is_some()).count(),
-        runs: records.len(),
+        cost: Cost::of(records),
     }
 }
 
@@ -545,15 +591,7 @@ pub fn markdown(r: &Report) -> String {
         ));
     }
     s.push_str(&weights_markdown(&r.weights));
-    if r.runs > 0 {
-        s.push_str(&format!(
-            "\nCost: {:.2} CPU-hours over {} of {} runs (CPU time from each run's `complete.json`), {:.2} wall-clock hours summed over all runs.\n",
-            r.cpu_seconds / 3600.0,
-            r.cpu_runs,
-            r.runs,
-            r.run_seconds / 3600.0
-        ));
-    }
+    s.push_str(&r.cost.markdown());
     s
 }
 
@@ -752,6 +790,7 @@ mod tests {
             test,
             seconds: 1.0,
             cpu_seconds: None,
+            cpu_last_process_only: false,
             curve: Vec::new(),
             rules: None,
             weights: None,
@@ -777,5 +816,19 @@ mod tests {
         partial[2].last_test = None;
         assert_eq!(last_against_best(&partial, 0), None);
         assert_eq!(last_against_best(&rs, 1), None, "a condition without runs");
+    }
+
+    #[test]
+    fn the_cost_is_a_lower_bound_when_a_run_counts_its_last_process_only() {
+        let mut rs = [run(0, 1, 0.0, None), run(0, 2, 0.0, None), run(1, 1, 0.0, None)];
+        rs[0].cpu_seconds = Some(3600.0);
+        rs[1].cpu_seconds = Some(1800.0);
+        let md = Cost::of(&rs).markdown();
+        assert!(md.contains("Cost: 1.50 CPU-hours over 2 of 3 runs (CPU time from each run's `complete.json`), 0.00 wall-clock"), "{md}");
+        rs[1].cpu_last_process_only = true;
+        let md = Cost::of(&rs).markdown();
+        assert!(md.contains("Cost: at least 1.50 CPU-hours over 2 of 3 runs"), "{md}");
+        assert!(md.contains("1 of them were resumed before fzb summed CPU time"), "{md}");
+        assert_eq!(Cost::of(&[]).markdown(), "");
     }
 }
