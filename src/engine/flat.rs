@@ -17,8 +17,9 @@
 //! `S(y, I(d, 0)) = y` holds for the output's s-norm and the implication (see `skips_zeros`).
 //! All buffers are allocated in [`FlatState::new`].
 
+use super::fast::fast_form;
 use super::sets::{self, MAX_MIXED};
-use super::{Engine, EvalError, Fast, eval_program, fast_form};
+use super::{Engine, EvalError, Fast, eval_program};
 use crate::math::Leaf;
 use crate::membership::Shape;
 use crate::operators::{SNorm, TNorm};
