@@ -246,16 +246,43 @@ fn a_killed_campaign_resumes_to_the_same_bytes() {
         assert!(started.elapsed().as_secs() < 120, "no checkpoint after two minutes");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
+    let status = || ok(&fzb(&["experiment", "status", spec.to_str().unwrap()]));
+    let running = status();
     child.kill().unwrap();
     child.wait().unwrap();
     assert!(
         !first.join("complete.json").exists(),
         "the run finished before it was killed: give it more updates"
     );
+    assert!(
+        running.starts_with("tiny: 0 of 4 runs complete, 1 running, 0 stopped midway, 3 not started"),
+        "{running}"
+    );
+    assert!(running.contains("running: full-f0-s1"), "{running}");
+    let stopped = status();
+    assert!(
+        stopped.starts_with("tiny: 0 of 4 runs complete, 0 running, 1 stopped midway, 3 not started"),
+        "{stopped}"
+    );
+    assert!(stopped.contains("resumes them): full-f0-s1"), "{stopped}");
+    assert!(stopped.contains("leaves out 4 unfinished runs"), "no run finished, so no estimate: {stopped}");
 
     let o = fzb(&["experiment", "run", spec.to_str().unwrap(), "--all", "--jobs", "2", "--skip-completed"]);
     ok(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("4 to do"));
+    let done: Value = serde_json::from_str(&ok(&fzb(&[
+        "experiment",
+        "status",
+        spec.to_str().unwrap(),
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    for c in done["conditions"].as_array().unwrap() {
+        assert_eq!((c["runs"].as_u64(), c["complete"].as_u64()), (Some(2), Some(2)), "{done}");
+        assert_eq!(c["cpu_seconds_left"].as_f64(), Some(0.0), "{done}");
+        assert!(c["cpu_seconds"].as_f64().unwrap() > 0.0, "{done}");
+    }
     let marker: Value =
         serde_json::from_str(&std::fs::read_to_string(first.join("complete.json")).unwrap()).unwrap();
     assert_eq!(marker["resumed"], true, "the killed run continued from its checkpoint");

@@ -2,7 +2,8 @@
 //! `fzb::experiment`), one at a time (`--index N`, `--id ID`, or `SLURM_ARRAY_TASK_ID`), all of
 //! them locally (`--all --jobs J`), or fanned out by GNU parallel or a Slurm array — each run in
 //! its own directory, `complete.json` written last, `--skip-completed` to pick a killed campaign
-//! up where it stopped; and the report of the finished runs in the seed's table layout.
+//! up where it stopped; how far a campaign has got (`status`); and the report of the finished
+//! runs in the seed's table layout.
 
 use std::collections::BTreeMap;
 use std::collections::btree_map::Entry;
@@ -12,6 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use fzb::experiment::report::{self, Record};
+use fzb::experiment::status::{RunState, Status};
 use fzb::experiment::{Run, Spec, shell_words};
 use fzb::ge::Problem;
 
@@ -40,6 +42,15 @@ pub enum ExperimentCommand {
     },
     /// Run one run of a spec (--index, --id, or the Slurm array index), or all of them (--all).
     Run(RunArgs),
+    /// How far a campaign has got: per condition, runs complete, running, stopped midway and
+    /// not started, the CPU time spent and an estimate of what is left.
+    Status {
+        /// The experiment spec (experiments/*.toml).
+        spec: String,
+        /// How the status is printed.
+        #[arg(long, value_enum, default_value_t = PlanFormat::Text)]
+        format: PlanFormat,
+    },
     /// Compare the finished runs of specs (or of result directories holding a spec.toml).
     Report(ReportArgs),
 }
@@ -112,6 +123,7 @@ pub fn run(cmd: &ExperimentCommand) -> ExitCode {
     let result = match cmd {
         ExperimentCommand::Plan { spec, format, ids } => plan(spec, *format, *ids),
         ExperimentCommand::Run(args) => run_cmd(args),
+        ExperimentCommand::Status { spec, format } => status(spec, *format),
         ExperimentCommand::Report(args) => report_cmd(args),
     };
     match result {
@@ -164,6 +176,36 @@ fn plan(path: &str, format: PlanFormat, ids: bool) -> Result<ExitCode, String> {
         }
     }
     print!("{out}");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
+    let (spec, _) = load(path)?;
+    let runs = spec.plan();
+    let results = spec.results.as_ref().map(|d| Path::new(d).join(&spec.name));
+    let states: Vec<RunState> = runs
+        .iter()
+        .map(|run| {
+            let dir = Path::new(&run.dir);
+            let done = std::iter::once(dir.to_path_buf())
+                .chain(results.iter().map(|r| r.join(&run.id)))
+                .find(|d| d.join(COMPLETE).is_file());
+            if let Some(d) = done {
+                return RunState::Complete { cpu_seconds: cpu_seconds(&d).0, in_run_dir: d == dir };
+            }
+            let started = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
+            match (started, super::run_dir::is_locked(dir)) {
+                (false, _) => RunState::NotStarted,
+                (true, true) => RunState::Running,
+                (true, false) => RunState::Stopped,
+            }
+        })
+        .collect();
+    let s = Status::of(&spec, &runs, &states);
+    match format {
+        PlanFormat::Text => print!("{}", s.text()),
+        PlanFormat::Json => println!("{:#}", serde_json::to_value(&s).expect("statuses serialise")),
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -274,6 +274,18 @@ impl RunDir {
     }
 }
 
+/// Whether a process holds `DIR/lock` (a run is writing to the directory). Takes the lock for
+/// a moment when it is free ([`lock`] retries briefly, so a run starting then does not fail); a
+/// symlink there is not followed and reads as free.
+pub(super) fn is_locked(dir: &Path) -> bool {
+    let path = dir.join(LOCK);
+    if std::fs::symlink_metadata(&path).map_or(true, |m| m.file_type().is_symlink()) {
+        return false;
+    }
+    let Ok(file) = File::open(&path) else { return false };
+    matches!(file.try_lock(), Err(std::fs::TryLockError::WouldBlock))
+}
+
 /// Opens `DIR/lock` (a symlink there is removed, not followed) and takes its OS lock.
 fn lock(dir: &Path) -> Result<File, String> {
     let path = dir.join(LOCK);
@@ -283,7 +295,18 @@ fn lock(dir: &Path) -> Result<File, String> {
     }
     let mut file =
         OpenOptions::new().read(true).write(true).create(true).truncate(false).open(&path).map_err(cannot)?;
-    match file.try_lock() {
+    // A few tries: `fzb experiment status` takes the lock for a moment to see whether a run holds it.
+    let mut tries = 0;
+    let taken = loop {
+        match file.try_lock() {
+            Err(std::fs::TryLockError::WouldBlock) if tries < 5 => {
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            other => break other,
+        }
+    };
+    match taken {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
             let owner = super::read::text(&path).unwrap_or_default();

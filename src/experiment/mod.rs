@@ -6,11 +6,13 @@
 //! - `mod.rs` — the spec (TOML), its checks and the plan.
 //! - `report.rs` — finished runs compared: the seed's table layout, t-tests, ANOVAs, curves.
 //! - `seed.rs` — the seed's published numbers (tables C.1–C.21, `data/seed/appendix-c.toml`).
+//! - `status.rs` — how far a campaign has got: runs finished, running, stopped, CPU time left.
 //!
 //! No I/O: the spec comes in as text; the CLI reads and writes run directories.
 
 pub mod report;
 pub mod seed;
+pub mod status;
 
 use serde::{Deserialize, Serialize};
 
@@ -449,7 +451,8 @@ pub fn shell_words(args: &[String]) -> String {
 mod tests {
     use super::*;
 
-    const SPEC: &str = r#"
+    /// A two-condition spec, two folds × two seeds (also used by `status.rs`'s tests).
+    pub(super) const SPEC: &str = r#"
 name = "tiny"
 folds = [0, 1]
 seeds = [1, 2]

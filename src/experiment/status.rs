@@ -1,0 +1,252 @@
+//! How far a campaign has got (`fzb experiment status SPEC`): per condition, the runs complete,
+//! running, stopped midway (a `--skip-completed` rerun resumes them) and not started; the CPU
+//! time the finished runs took; and what the rest will take if each costs its condition's median
+//! finished run.
+//!
+//! No I/O: the CLI looks at the run directories and passes one [`RunState`] per planned run.
+
+use serde::Serialize;
+
+use super::{Run, Spec};
+
+/// What a planned run's directories hold.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunState {
+    /// `complete.json` is written; its CPU seconds, when it records them; whether the run
+    /// directory holds it (else only the results copy does, and `--skip-completed`, which looks
+    /// in the run directory, would run it again).
+    Complete {
+        cpu_seconds: Option<f64>,
+        in_run_dir: bool,
+    },
+    /// Started, and a process holds its directory's lock.
+    Running,
+    /// Started, and nothing holds the lock: killed or interrupted.
+    Stopped,
+    NotStarted,
+}
+
+/// One condition's runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConditionStatus {
+    pub name: String,
+    pub runs: usize,
+    pub complete: usize,
+    /// Of those, the runs whose marker only the results copy holds.
+    pub complete_in_results_only: usize,
+    pub running: usize,
+    pub stopped: usize,
+    pub not_started: usize,
+    /// CPU seconds of the finished runs that record them, summed.
+    pub cpu_seconds: f64,
+    /// The median of those (`None` before any finished run records one).
+    pub median_cpu_seconds: Option<f64>,
+    /// `median × unfinished runs` (`Some(0)` when every run is finished).
+    pub cpu_seconds_left: Option<f64>,
+}
+
+/// A campaign's progress.
+#[derive(Clone, Debug, Serialize)]
+pub struct Status {
+    pub experiment: String,
+    pub conditions: Vec<ConditionStatus>,
+    /// Ids of the runs running now, and of those stopped midway.
+    pub running: Vec<String>,
+    pub stopped: Vec<String>,
+}
+
+impl Status {
+    /// The status of `runs` (the spec's plan), `states[i]` being `runs[i]`'s.
+    pub fn of(spec: &Spec, runs: &[Run], states: &[RunState]) -> Status {
+        let mut conditions: Vec<ConditionStatus> = spec
+            .conditions
+            .iter()
+            .map(|c| ConditionStatus {
+                name: c.name.clone(),
+                runs: 0,
+                complete: 0,
+                complete_in_results_only: 0,
+                running: 0,
+                stopped: 0,
+                not_started: 0,
+                cpu_seconds: 0.0,
+                median_cpu_seconds: None,
+                cpu_seconds_left: None,
+            })
+            .collect();
+        let mut cpu: Vec<Vec<f64>> = vec![Vec::new(); conditions.len()];
+        let (mut running, mut stopped) = (Vec::new(), Vec::new());
+        for (run, state) in runs.iter().zip(states) {
+            let c = &mut conditions[run.condition];
+            c.runs += 1;
+            match *state {
+                RunState::Complete { cpu_seconds, in_run_dir } => {
+                    c.complete += 1;
+                    c.complete_in_results_only += usize::from(!in_run_dir);
+                    cpu[run.condition].extend(cpu_seconds);
+                }
+                RunState::Running => {
+                    c.running += 1;
+                    running.push(run.id.clone());
+                }
+                RunState::Stopped => {
+                    c.stopped += 1;
+                    stopped.push(run.id.clone());
+                }
+                RunState::NotStarted => c.not_started += 1,
+            }
+        }
+        for (c, cpu) in conditions.iter_mut().zip(&mut cpu) {
+            c.cpu_seconds = cpu.iter().sum();
+            c.median_cpu_seconds = median(cpu);
+            let left = c.runs - c.complete;
+            c.cpu_seconds_left =
+                if left == 0 { Some(0.0) } else { c.median_cpu_seconds.map(|m| m * left as f64) };
+        }
+        Status { experiment: spec.name.clone(), conditions, running, stopped }
+    }
+
+    /// The table `fzb experiment status` prints.
+    pub fn text(&self) -> String {
+        let total = |f: fn(&ConditionStatus) -> usize| self.conditions.iter().map(f).sum::<usize>();
+        let (runs, complete) = (total(|c| c.runs), total(|c| c.complete));
+        let (running, stopped, not_started) =
+            (total(|c| c.running), total(|c| c.stopped), total(|c| c.not_started));
+        let mut s = format!(
+            "{}: {complete} of {runs} runs complete, {running} running, {stopped} stopped midway, {not_started} not started\n\n",
+            self.experiment
+        );
+        let width = self.conditions.iter().map(|c| c.name.len()).chain([9]).max().unwrap_or(9);
+        s.push_str(&format!(
+            "{:<width$}  {:>5}  {:>8}  {:>7}  {:>7}  {:>11}  {:>11}  {:>13}  {:>10}\n",
+            "condition",
+            "runs",
+            "complete",
+            "running",
+            "stopped",
+            "not started",
+            "CPU-h spent",
+            "CPU-s per run",
+            "CPU-h left"
+        ));
+        let hours = |x: Option<f64>| x.map_or("?".to_string(), |v| format!("{:.2}", v / 3600.0));
+        for c in &self.conditions {
+            s.push_str(&format!(
+                "{:<width$}  {:>5}  {:>8}  {:>7}  {:>7}  {:>11}  {:>11}  {:>13}  {:>10}\n",
+                c.name,
+                c.runs,
+                c.complete,
+                c.running,
+                c.stopped,
+                c.not_started,
+                format!("{:.2}", c.cpu_seconds / 3600.0),
+                c.median_cpu_seconds.map_or("?".to_string(), |m| format!("{m:.1}")),
+                hours(c.cpu_seconds_left),
+            ));
+        }
+        let spent: f64 = self.conditions.iter().map(|c| c.cpu_seconds).sum();
+        let left: f64 = self.conditions.iter().filter_map(|c| c.cpu_seconds_left).sum();
+        let unknown: usize = self
+            .conditions
+            .iter()
+            .filter(|c| c.cpu_seconds_left.is_none())
+            .map(|c| c.runs - c.complete)
+            .sum();
+        s.push_str(&format!(
+            "{:<width$}  {runs:>5}  {complete:>8}  {running:>7}  {stopped:>7}  {not_started:>11}  {:>11}  {:>13}  {:>10}\n",
+            "total",
+            format!("{:.2}", spent / 3600.0),
+            "",
+            format!("{:.2}", left / 3600.0),
+        ));
+        if !self.running.is_empty() {
+            s.push_str(&format!("\nrunning: {}\n", self.running.join(", ")));
+        }
+        if !self.stopped.is_empty() {
+            s.push_str(&format!(
+                "\nstopped midway (`fzb experiment run SPEC --all --skip-completed` resumes them): {}\n",
+                self.stopped.join(", ")
+            ));
+        }
+        s.push_str(
+            "\nCPU-s per run: the median of the condition's finished runs (`complete.json`). CPU-h left: that median \
+             for each unfinished run, a running or stopped one counted whole.\n",
+        );
+        let results_only = total(|c| c.complete_in_results_only);
+        if results_only > 0 {
+            s.push_str(&format!(
+                "{results_only} runs are complete in the results directory only: `--skip-completed` looks in the run \
+                 directory and would run them again (copy their `complete.json` there to skip them).\n"
+            ));
+        }
+        if unknown > 0 {
+            s.push_str(&format!(
+                "The total leaves out {unknown} unfinished runs of conditions with no finished run yet (`?`).\n"
+            ));
+        }
+        s
+    }
+}
+
+fn median(xs: &mut [f64]) -> Option<f64> {
+    if xs.is_empty() {
+        return None;
+    }
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    Some(if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use crate::experiment::tests::SPEC;
+
+    #[test]
+    fn counts_each_state_and_estimates_what_is_left_from_the_median() {
+        let spec = Spec::parse(SPEC).unwrap();
+        let runs = spec.plan();
+        assert_eq!(runs.len(), 8);
+        let full: Vec<usize> = (0..8).filter(|&i| runs[i].condition == 0).collect();
+        let small: Vec<usize> = (0..8).filter(|&i| runs[i].condition == 1).collect();
+        let mut states = vec![RunState::NotStarted; 8];
+        // Full: three finished (10, 30 and 20 CPU-s: median 20), one stopped midway.
+        for (&i, cpu) in full.iter().zip([10.0, 30.0, 20.0]) {
+            states[i] = RunState::Complete { cpu_seconds: Some(cpu), in_run_dir: cpu != 30.0 };
+        }
+        states[full[3]] = RunState::Stopped;
+        // Small: one running, none finished: no estimate.
+        states[small[0]] = RunState::Running;
+        let s = Status::of(&spec, &runs, &states);
+        let (f, m) = (&s.conditions[0], &s.conditions[1]);
+        assert_eq!((f.runs, f.complete, f.stopped, f.running, f.not_started), (4, 3, 1, 0, 0));
+        assert_eq!((f.cpu_seconds, f.median_cpu_seconds, f.cpu_seconds_left), (60.0, Some(20.0), Some(20.0)));
+        assert_eq!((m.runs, m.complete, m.running, m.not_started), (4, 0, 1, 3));
+        assert_eq!((m.median_cpu_seconds, m.cpu_seconds_left), (None, None));
+        assert_eq!(s.stopped, vec![runs[full[3]].id.clone()]);
+        assert_eq!(s.running, vec![runs[small[0]].id.clone()]);
+        let text = s.text();
+        assert!(
+            text.starts_with("tiny: 3 of 8 runs complete, 1 running, 1 stopped midway, 3 not started"),
+            "{text}"
+        );
+        assert!(text.contains("leaves out 4 unfinished runs"), "{text}");
+        assert_eq!(f.complete_in_results_only, 1);
+        assert!(text.contains("1 runs are complete in the results directory only"), "{text}");
+        // Every run finished: nothing left, whatever the median.
+        let done = vec![RunState::Complete { cpu_seconds: Some(36.0), in_run_dir: true }; 8];
+        let s = Status::of(&spec, &runs, &done);
+        assert!(
+            s.conditions
+                .iter()
+                .all(|c| c.cpu_seconds_left == Some(0.0) && c.median_cpu_seconds == Some(36.0))
+        );
+        assert!(
+            !s.text().contains("leaves out") && !s.text().contains("results directory only"),
+            "{}",
+            s.text()
+        );
+    }
+}
