@@ -37,9 +37,15 @@ pub struct Chart {
     pub series: Vec<Series>,
 }
 
-/// Colours for lines in order (a colour-blind-friendly palette).
-pub const PALETTE: [&str; 8] =
-    ["#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#f0e442", "#000000"];
+/// Colours for lines in order: Okabe and Ito's colour-blind-friendly eight, then four of Paul
+/// Tol's muted palette, so that up to twelve lines differ in colour.
+pub const PALETTE: [&str; 12] = [
+    "#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9", "#f0e442", "#000000", "#882255",
+    "#44aa99", "#999933", "#aa4499",
+];
+
+/// Pixels a legend entry takes.
+const LEGEND_LINE: f64 = 16.0;
 
 /// Pixels a title line takes (14 px text).
 const TITLE_LINE: f64 = 17.0;
@@ -155,6 +161,10 @@ impl Chart {
         let (w, left, right, bottom) = (760.0, 60.0, 220.0, 45.0);
         let (heading, below) = title(&self.title, left, w - left - 10.0);
         let (h, top) = (420.0 + below, 35.0 + below);
+        // Lines without a name (the second line of a band) get no legend entry; the canvas grows
+        // below the plot when the legend is longer than it.
+        let named = self.series.iter().filter(|l| !l.name.is_empty()).count();
+        let canvas = h.max(top + 10.0 + LEGEND_LINE * named as f64 + 10.0);
         let fx = |x: f64| if self.log_x { x.log10() } else { x };
         let keep = |&(x, y): &(f64, f64)| y.is_finite() && x.is_finite() && (!self.log_x || x > 0.0);
         let pts: Vec<(f64, f64)> =
@@ -166,7 +176,7 @@ impl Chart {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"#
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{canvas}" font-family="sans-serif" font-size="12">"#
         );
         let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fff"/>"##);
         s.push_str(&heading);
@@ -218,7 +228,8 @@ impl Chart {
             (top + yb) / 2.0,
             esc(&self.y_label)
         );
-        for (k, line) in self.series.iter().enumerate() {
+        let mut entry = 0;
+        for line in &self.series {
             let p: Vec<String> = line
                 .points
                 .iter()
@@ -232,7 +243,11 @@ impl Chart {
                 p.join(" "),
                 c = esc(&line.color)
             );
-            let ly = top + 10.0 + 16.0 * k as f64;
+            if line.name.is_empty() {
+                continue;
+            }
+            let ly = top + 10.0 + LEGEND_LINE * entry as f64;
+            entry += 1;
             let _ = writeln!(
                 s,
                 r#"<line x1="{:.1}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{c}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
@@ -286,6 +301,40 @@ mod tests {
             "0.25 is labelled 0.25"
         );
         assert_eq!(nice_ticks(0.0, 1.0, true).0, vec![0.0, 1.0], "whole numbers: no tick at 0.5");
+    }
+
+    #[test]
+    fn the_legend_names_named_lines_only_and_the_canvas_fits_it() {
+        let line = |name: &str, k: usize| {
+            Series::new(name, PALETTE[k % PALETTE.len()], vec![(0.0, 0.0), (1.0, k as f64)])
+        };
+        // Conditions as the report draws them: a mean line, a named and an unnamed band line.
+        let chart = |n: usize| {
+            let series: Vec<Series> = (0..n)
+                .flat_map(|k| [line(&format!("condition {k}"), k), line("95 % band", k), line("", k)])
+                .collect();
+            Chart { title: "t".into(), x_label: "x".into(), y_label: "y".into(), log_x: false, series }.svg()
+        };
+        let attr = |tag: &str, name: &str| -> f64 {
+            tag.split(&format!("{name}=\"")).nth(1).unwrap().split('"').next().unwrap().parse().unwrap()
+        };
+        for (n, taller) in [(9, false), (30, true)] {
+            let svg = chart(n);
+            let all = labels(&svg);
+            assert_eq!(all.iter().filter(|l| l.starts_with("condition ")).count(), n);
+            assert_eq!(all.iter().filter(|l| *l == "95 % band").count(), n);
+            assert!(!all.iter().any(|l| l.is_empty()), "no entry for unnamed lines: {all:?}");
+            let height = attr(&svg, "height");
+            let last = svg.split("<text x=").find(|t| t.contains(&format!(">condition {}<", n - 1))).unwrap();
+            let last_y = attr(last, "y");
+            assert!(
+                last_y + 4.0 <= height,
+                "{n}: the last legend entry at {last_y} is inside the canvas of {height}"
+            );
+            assert_eq!(height > 420.0, taller, "{n} conditions: height {height}");
+        }
+        let distinct: std::collections::BTreeSet<&str> = PALETTE.iter().copied().collect();
+        assert_eq!(distinct.len(), PALETTE.len(), "no colour twice");
     }
 
     #[test]
