@@ -180,18 +180,13 @@ fn plan(path: &str, format: PlanFormat, ids: bool) -> Result<ExitCode, String> {
 }
 
 fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
-    let (spec, _) = load(path)?;
-    let runs = spec.plan();
-    let results = spec.results.as_ref().map(|d| Path::new(d).join(&spec.name));
-    let states: Vec<RunState> = runs
+    let (spec, planned) = sources(path)?;
+    let states: Vec<RunState> = planned
         .iter()
-        .map(|run| {
+        .map(|Planned { run, dirs }| {
             let dir = Path::new(&run.dir);
-            let done = std::iter::once(dir.to_path_buf())
-                .chain(results.iter().map(|r| r.join(&run.id)))
-                .find(|d| d.join(COMPLETE).is_file());
-            if let Some(d) = done {
-                return RunState::Complete { cpu_seconds: cpu_seconds(&d).0, in_run_dir: d == dir };
+            if let Some(d) = dirs.iter().find(|d| d.join(COMPLETE).is_file()) {
+                return RunState::Complete { cpu_seconds: cpu_seconds(d).0, in_run_dir: d == dir };
             }
             let started = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
             match (started, super::run_dir::is_locked(dir)) {
@@ -201,6 +196,7 @@ fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
             }
         })
         .collect();
+    let runs: Vec<Run> = planned.into_iter().map(|p| p.run).collect();
     let s = Status::of(&spec, &runs, &states);
     match format {
         PlanFormat::Text => print!("{}", s.text()),

@@ -136,10 +136,8 @@ pub(super) struct RunDir {
     started: Instant,
     /// This process's CPU time when it opened the run.
     cpu_started: cpu_time::ProcessTime,
-    /// Seconds of the processes that worked on the run before this one.
-    earlier: Vec<f64>,
-    /// Their CPU seconds (fewer than `earlier` for runs begun before fzb recorded them).
-    earlier_cpu: Vec<f64>,
+    /// Seconds and CPU seconds of the processes that worked on the run before this one.
+    earlier: Segments,
 }
 
 /// Whether a leftover in the directory is the lock or a temporary file of [`write_atomic`].
@@ -147,12 +145,20 @@ fn is_bookkeeping(name: &str) -> bool {
     name == LOCK || (name.starts_with('.') && name.contains(".tmp"))
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Default, Serialize, Deserialize)]
 struct Segments {
     segments: Vec<f64>,
-    /// CPU seconds of the same processes (absent in files from before fzb recorded them).
+    /// CPU seconds of the same processes (fewer, or none, for runs begun before fzb recorded them).
     #[serde(default)]
     cpu: Vec<f64>,
+}
+
+impl Segments {
+    /// These, and `(seconds, cpu_seconds)` of one more process.
+    fn and(&self, (seconds, cpu): (f64, f64)) -> Segments {
+        let with = |xs: &[f64], x: f64| xs.iter().copied().chain([x]).collect();
+        Segments { segments: with(&self.segments, seconds), cpu: with(&self.cpu, cpu) }
+    }
 }
 
 impl RunDir {
@@ -201,7 +207,7 @@ impl RunDir {
             (Reuse::Resume, Ok(text)) => serde_json::from_str::<Segments>(&text)
                 .map_err(|e| format!("`{}`: {e}", dir.join(SEGMENTS).display()))?,
             // A run from before segments were recorded counts this process only.
-            _ => Segments { segments: Vec::new(), cpu: Vec::new() },
+            _ => Segments::default(),
         };
         Ok(RunDir {
             dir,
@@ -209,8 +215,7 @@ impl RunDir {
             reuse,
             started: Instant::now(),
             cpu_started: cpu_time::ProcessTime::now(),
-            earlier: earlier.segments,
-            earlier_cpu: earlier.cpu,
+            earlier,
         })
     }
 
@@ -232,9 +237,7 @@ impl RunDir {
     pub fn save<T: Serialize>(&self, checkpoint: &T) -> Result<(), String> {
         let json = serde_json::to_string(checkpoint).expect("checkpoints serialise");
         self.write(CHECKPOINT, &json).map_err(|e| format!("cannot save the checkpoint: {e}"))?;
-        let segments =
-            serde_json::to_string(&Segments { segments: self.segments(), cpu: self.cpu_segments() })
-                .expect("numbers serialise");
+        let segments = serde_json::to_string(&self.segments()).expect("numbers serialise");
         self.write(SEGMENTS, &segments)
     }
 
@@ -247,11 +250,10 @@ impl RunDir {
     /// Writes `summary.json`, the run's last file, with `seconds`, `segments`, `cpu_seconds`
     /// (when every segment's CPU time is known) and `cpu_segments` filled in.
     pub fn finish(&self, summary: &mut RunSummary) -> Result<(), String> {
-        summary.segments = self.segments();
-        summary.seconds = summary.segments.iter().sum();
-        summary.cpu_segments = self.cpu_segments();
-        summary.cpu_seconds =
-            (summary.cpu_segments.len() == summary.segments.len()).then(|| summary.cpu_segments.iter().sum());
+        let Segments { segments, cpu } = self.segments();
+        summary.seconds = segments.iter().sum();
+        summary.cpu_seconds = (cpu.len() == segments.len()).then(|| cpu.iter().sum());
+        (summary.segments, summary.cpu_segments) = (segments, cpu);
         self.write(SUMMARY, &(serde_json::to_string_pretty(summary).expect("summaries serialise") + "\n"))
     }
 
@@ -259,18 +261,9 @@ impl RunDir {
         self.dir.join(name)
     }
 
-    /// The earlier processes' seconds and this one's so far.
-    fn segments(&self) -> Vec<f64> {
-        let mut s = self.earlier.clone();
-        s.push(self.started.elapsed().as_secs_f64());
-        s
-    }
-
-    /// The earlier processes' CPU seconds (those recorded) and this one's so far.
-    fn cpu_segments(&self) -> Vec<f64> {
-        let mut s = self.earlier_cpu.clone();
-        s.push(self.cpu_started.elapsed().as_secs_f64());
-        s
+    /// The earlier processes' seconds and CPU seconds, and this one's so far.
+    fn segments(&self) -> Segments {
+        self.earlier.and((self.started.elapsed().as_secs_f64(), self.cpu_started.elapsed().as_secs_f64()))
     }
 }
 

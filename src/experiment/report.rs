@@ -30,7 +30,7 @@ use super::{Spec, slug};
 use crate::chart::strip::{Reference, Row, Strip};
 use crate::chart::{Chart, PALETTE, Series};
 use crate::sim::baseline;
-use crate::stats::{Anova, bonferroni, mean_sd, paired_t, paired_t_test, randomized_two_way};
+use crate::stats::{Anova, bonferroni, mean_sd, median, paired_t, paired_t_test, randomized_two_way};
 
 /// The most snapshots an ANOVA reads per curve.
 pub const ANOVA_POINTS: usize = 50;
@@ -273,12 +273,6 @@ impl Cost {
     }
 }
 
-fn median(mut xs: Vec<f64>) -> Option<f64> {
-    xs.sort_by(f64::total_cmp);
-    let n = xs.len();
-    (n > 0).then(|| if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 })
-}
-
 fn seed_table<'a>(spec: &Spec, kind: &str) -> Option<&'a seed::Table> {
     spec.tables.iter().filter_map(|t| seed::table(t)).find(|t| t.kind == kind)
 }
@@ -371,7 +365,7 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         .map(|(k, c)| {
             let rs: Vec<&Record> = records.iter().filter(|r| r.condition == k).collect();
             let col = |f: fn(&Record) -> f64| rs.iter().map(|r| f(r)).collect::<Vec<_>>();
-            let firsts: Vec<f64> = rs
+            let mut firsts: Vec<f64> = rs
                 .iter()
                 .filter_map(|r| r.curve.iter().find(|p| p.1 >= spec.effective).map(|p| p.0))
                 .collect();
@@ -382,7 +376,7 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
                 validation: mean_sd(&col(|r| r.validation)),
                 seed_test: t_table.and_then(|t| t.mean(&c.seed_label)),
                 effective_runs: firsts.len(),
-                effective_median: median(firsts),
+                effective_median: median(&mut firsts),
                 seconds_per_run: mean_sd(&col(|r| r.seconds)).0,
                 last_test: rs
                     .iter()

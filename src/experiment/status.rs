@@ -8,6 +8,7 @@
 use serde::Serialize;
 
 use super::{Run, Spec};
+use crate::stats::median;
 
 /// What a planned run's directories hold.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -187,15 +188,6 @@ impl Status {
         }
         s
     }
-}
-
-fn median(xs: &mut [f64]) -> Option<f64> {
-    if xs.is_empty() {
-        return None;
-    }
-    xs.sort_by(f64::total_cmp);
-    let n = xs.len();
-    Some(if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 })
 }
 
 #[cfg(test)]

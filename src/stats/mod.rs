@@ -147,6 +147,13 @@ pub fn mean_sd(xs: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
+/// The median (the mean of the middle two for an even count; `None` for no values). Sorts `xs`.
+pub fn median(xs: &mut [f64]) -> Option<f64> {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    (n > 0).then(|| if n % 2 == 1 { xs[n / 2] } else { (xs[n / 2 - 1] + xs[n / 2]) / 2.0 })
+}
+
 mod anova;
 pub use anova::{Anova, Effect, FStats, randomized_two_way, two_way};
 
