@@ -73,6 +73,16 @@ fn run_dir(dir: &Path, id: &str) -> PathBuf {
     dir.join("runs").join("tiny").join(id)
 }
 
+/// A run file's JSON without the fields that differ between two identical runs: wall-clock and
+/// CPU seconds, their segments, and whether the run was resumed.
+fn without_clocks(text: &str) -> Value {
+    let mut v: Value = serde_json::from_str(text).unwrap();
+    for k in ["seconds", "cpu_seconds", "segments", "cpu_segments", "resumed"] {
+        v.as_object_mut().unwrap().remove(k);
+    }
+    v
+}
+
 /// A finished run's files as bytes, the wall-clock and CPU seconds, their segments and whether it was
 /// resumed (the fields that differ between two identical runs) taken out of the JSON files, and the campaign's own
 /// directory `base` (in the marker's command) written as `BASE`.
@@ -89,11 +99,7 @@ fn fingerprint(base: &Path, run: &Path) -> Vec<(String, String)> {
         let text = std::fs::read_to_string(run.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         let text = text.replace(base.to_str().unwrap(), "BASE");
         let text = if name.ends_with(".json") && name != "best-networks.json" {
-            let mut v: Value = serde_json::from_str(&text).unwrap();
-            for k in ["seconds", "cpu_seconds", "segments", "cpu_segments", "resumed"] {
-                v.as_object_mut().unwrap().remove(k);
-            }
-            v.to_string()
+            without_clocks(&text).to_string()
         } else {
             text
         };
@@ -223,6 +229,25 @@ fn a_tiny_spec_end_to_end() {
         (Some("Full"), Some("Small"), Some(2))
     );
     assert_eq!(cmp["anova"]["Ok"]["permutations"], 200);
+    // A run directory gone altogether (a fresh clone of committed results): `--skip-completed`
+    // finds the run complete in results/ and does not run it again; status says where it is.
+    std::fs::remove_dir_all(run_dir(&dir, "small-f1-s1")).unwrap();
+    let skip = fzb(&["experiment", "run", spec, "--all", "--skip-completed"]);
+    assert!(
+        String::from_utf8_lossy(&skip.stderr).contains("0 to do"),
+        "{}",
+        String::from_utf8_lossy(&skip.stderr)
+    );
+    let one = fzb(&["experiment", "run", spec, "--id", "small-f1-s1", "--skip-completed"]);
+    assert!(String::from_utf8_lossy(&one.stderr).contains("small-f1-s1: complete in `"), "{one:?}");
+    assert!(!run_dir(&dir, "small-f1-s1").exists(), "nothing was run");
+    let status = ok(&fzb(&["experiment", "status", spec]));
+    assert!(status.contains("1 run is complete in the results directory only"), "{status}");
+    // Without --skip-completed the run is run again, to the same summary.
+    let kept = std::fs::read_to_string(dir.join("results/tiny/small-f1-s1/summary.json")).unwrap();
+    ok(&fzb(&["experiment", "run", spec, "--id", "small-f1-s1", "--threads", "1"]));
+    let rerun = std::fs::read_to_string(run_dir(&dir, "small-f1-s1").join("summary.json")).unwrap();
+    assert_eq!(without_clocks(&rerun), without_clocks(&kept), "the same run, bit for bit but its clocks");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

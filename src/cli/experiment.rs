@@ -77,7 +77,8 @@ pub struct RunArgs {
     /// With --all: how many runs at a time.
     #[arg(long, default_value_t = 1, requires = "all")]
     jobs: usize,
-    /// Do nothing for runs already complete (a run killed midway resumes from its checkpoint).
+    /// Do nothing for runs already complete, in their run directory or in the spec's results
+    /// copy (a run killed midway resumes from its checkpoint).
     #[arg(long)]
     skip_completed: bool,
     /// Threads per run (default: all cores).
@@ -236,6 +237,19 @@ fn is_complete(run: &Run) -> bool {
     Path::new(&run.dir).join(COMPLETE).is_file()
 }
 
+/// Where `--skip-completed` finds a run finished: its run directory, else the spec's results
+/// copy (a fresh clone, or run directories deleted after their small files were committed).
+fn complete_copy(spec: &Spec, run: &Run) -> Option<PathBuf> {
+    run_places(spec, run).into_iter().find(|d| d.join(COMPLETE).is_file())
+}
+
+/// The directories that may hold a run's finished files, in the order they are read: the run
+/// directory, then `RESULTS/NAME/ID` when the spec has `results`.
+fn run_places(spec: &Spec, run: &Run) -> Vec<PathBuf> {
+    let results = spec.results.as_ref().map(|d| Path::new(d).join(&spec.name).join(&run.id));
+    std::iter::once(PathBuf::from(&run.dir)).chain(results).collect()
+}
+
 /// Writes `text` to `path` atomically (the run directories' writer).
 fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     super::run_dir::write_atomic(path, text.as_bytes())
@@ -249,11 +263,11 @@ fn run_cmd(args: &RunArgs) -> Result<ExitCode, String> {
         return run_all(args, &spec, &runs);
     }
     let run = pick(&runs, args)?;
+    if let (true, Some(at)) = (args.skip_completed, complete_copy(&spec, run)) {
+        eprintln!("{}: complete in `{}`, skipped", run.id, at.display());
+        return Ok(ExitCode::SUCCESS);
+    }
     if is_complete(run) {
-        if args.skip_completed {
-            eprintln!("{}: complete, skipped", run.id);
-            return Ok(ExitCode::SUCCESS);
-        }
         return Err(format!(
             "run `{}` is complete in `{}`\nhint: --skip-completed skips finished runs; delete the directory to run it again",
             run.id, run.dir
@@ -327,7 +341,8 @@ fn copy_results(spec: &Spec, run: &Run, results: &str, text: &str, marker: &str)
 
 fn run_all(args: &RunArgs, spec: &Spec, runs: &[Run]) -> Result<ExitCode, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find the fzb binary: {e}"))?;
-    let todo: Vec<&Run> = runs.iter().filter(|r| !(args.skip_completed && is_complete(r))).collect();
+    let todo: Vec<&Run> =
+        runs.iter().filter(|r| !(args.skip_completed && complete_copy(spec, r).is_some())).collect();
     eprintln!("{}: {} runs, {} to do, {} at a time", spec.name, runs.len(), todo.len(), args.jobs.max(1));
     let next = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
@@ -386,18 +401,11 @@ fn sources(arg: &str) -> Result<(Spec, Vec<Planned>), String> {
     let from_dir = path.is_dir();
     let spec_path = if from_dir { path.join("spec.toml").display().to_string() } else { arg.to_string() };
     let (spec, _) = load(&spec_path)?;
-    let results = spec.results.as_ref().map(|d| Path::new(d).join(&spec.name));
     let planned = spec
         .plan()
         .into_iter()
         .map(|run| {
-            let dirs = if from_dir {
-                vec![path.join(&run.id)]
-            } else {
-                std::iter::once(PathBuf::from(&run.dir))
-                    .chain(results.iter().map(|d| d.join(&run.id)))
-                    .collect()
-            };
+            let dirs = if from_dir { vec![path.join(&run.id)] } else { run_places(&spec, &run) };
             Planned { run, dirs }
         })
         .collect();

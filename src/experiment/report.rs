@@ -259,7 +259,9 @@ impl Cost {
             n => (
                 "at least ",
                 format!(
-                    "; {n} of them were resumed before fzb summed CPU time over a run's processes and count their last process only"
+                    "; {n} of them {} resumed before fzb summed CPU time over a run's processes and {} last process only",
+                    if n == 1 { "was" } else { "were" },
+                    if n == 1 { "counts its" } else { "count their" }
                 ),
             ),
         };
@@ -822,7 +824,12 @@ mod tests {
         rs[1].cpu_last_process_only = true;
         let md = Cost::of(&rs).markdown();
         assert!(md.contains("Cost: at least 1.50 CPU-hours over 2 of 3 runs"), "{md}");
-        assert!(md.contains("1 of them were resumed before fzb summed CPU time"), "{md}");
+        assert!(
+            md.contains(
+                "1 of them was resumed before fzb summed CPU time over a run's processes and counts its"
+            ),
+            "{md}"
+        );
         assert_eq!(Cost::of(&[]).markdown(), "");
     }
 }

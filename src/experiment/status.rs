@@ -177,8 +177,9 @@ impl Status {
         let results_only = total(|c| c.complete_in_results_only);
         if results_only > 0 {
             s.push_str(&format!(
-                "{results_only} runs are complete in the results directory only: `--skip-completed` looks in the run \
-                 directory and would run them again (copy their `complete.json` there to skip them).\n"
+                "{} complete in the results directory only (small files, no networks); `--skip-completed` skips {}.\n",
+                if results_only == 1 { "1 run is".to_string() } else { format!("{results_only} runs are") },
+                if results_only == 1 { "it" } else { "them" }
             ));
         }
         if unknown > 0 {
@@ -226,7 +227,7 @@ mod tests {
         );
         assert!(text.contains("leaves out 4 unfinished runs"), "{text}");
         assert_eq!(f.complete_in_results_only, 1);
-        assert!(text.contains("1 runs are complete in the results directory only"), "{text}");
+        assert!(text.contains("1 run is complete in the results directory only"), "{text}");
         // Every run finished: nothing left, whatever the median.
         let done = vec![RunState::Complete { cpu_seconds: Some(36.0), in_run_dir: true }; 8];
         let s = Status::of(&spec, &runs, &done);
