@@ -186,7 +186,7 @@ fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
         .iter()
         .map(|Planned { run, dirs }| {
             let dir = Path::new(&run.dir);
-            if let Some(d) = dirs.iter().find(|d| d.join(COMPLETE).is_file()) {
+            if let Some(d) = first_complete(dirs) {
                 return RunState::Complete { cpu_seconds: cpu_seconds(d).0, in_run_dir: d == dir };
             }
             let started = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
@@ -240,7 +240,12 @@ fn is_complete(run: &Run) -> bool {
 /// Where `--skip-completed` finds a run finished: its run directory, else the spec's results
 /// copy (a fresh clone, or run directories deleted after their small files were committed).
 fn complete_copy(spec: &Spec, run: &Run) -> Option<PathBuf> {
-    run_places(spec, run).into_iter().find(|d| d.join(COMPLETE).is_file())
+    first_complete(&run_places(spec, run)).cloned()
+}
+
+/// The first of `dirs` holding a finished run's marker.
+fn first_complete(dirs: &[PathBuf]) -> Option<&PathBuf> {
+    dirs.iter().find(|d| d.join(COMPLETE).is_file())
 }
 
 /// The directories that may hold a run's finished files, in the order they are read: the run
