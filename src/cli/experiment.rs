@@ -186,7 +186,7 @@ fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
         .iter()
         .map(|Planned { run, dirs }| {
             let dir = Path::new(&run.dir);
-            if let Some(d) = first_complete(dirs) {
+            if let Some(d) = complete_dirs(dirs).next() {
                 return RunState::Complete { cpu_seconds: cpu_seconds(d).0, in_run_dir: d == dir };
             }
             let started = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
@@ -233,19 +233,20 @@ fn pick<'a>(runs: &'a [Run], args: &RunArgs) -> Result<&'a Run, String> {
     })
 }
 
-fn is_complete(run: &Run) -> bool {
-    Path::new(&run.dir).join(COMPLETE).is_file()
+/// Whether `dir` holds a finished run's marker (`complete.json`, written last).
+fn holds_complete(dir: &Path) -> bool {
+    dir.join(COMPLETE).is_file()
 }
 
 /// Where `--skip-completed` finds a run finished: its run directory, else the spec's results
 /// copy (a fresh clone, or run directories deleted after their small files were committed).
 fn complete_copy(spec: &Spec, run: &Run) -> Option<PathBuf> {
-    first_complete(&run_places(spec, run)).cloned()
+    complete_dirs(&run_places(spec, run)).next().cloned()
 }
 
-/// The first of `dirs` holding a finished run's marker.
-fn first_complete(dirs: &[PathBuf]) -> Option<&PathBuf> {
-    dirs.iter().find(|d| d.join(COMPLETE).is_file())
+/// Those of `dirs` holding a finished run's marker, in order.
+fn complete_dirs(dirs: &[PathBuf]) -> impl Iterator<Item = &PathBuf> {
+    dirs.iter().filter(|d| holds_complete(d))
 }
 
 /// The directories that may hold a run's finished files, in the order they are read: the run
@@ -272,7 +273,7 @@ fn run_cmd(args: &RunArgs) -> Result<ExitCode, String> {
         eprintln!("{}: complete in `{}`, skipped", run.id, at.display());
         return Ok(ExitCode::SUCCESS);
     }
-    if is_complete(run) {
+    if holds_complete(Path::new(&run.dir)) {
         return Err(format!(
             "run `{}` is complete in `{}`\nhint: --skip-completed skips finished runs; delete the directory to run it again",
             run.id, run.dir
@@ -595,7 +596,7 @@ fn report_cmd(args: &ReportArgs) -> Result<ExitCode, String> {
             // The first complete copy that reads: a runs directory that holds only the marker
             // (seeded to skip a rerun) falls back to the copy under `results/`.
             let mut first_error = None;
-            let found = dirs.iter().filter(|d| d.join(COMPLETE).is_file()).find_map(|d| {
+            let found = complete_dirs(dirs).find_map(|d| {
                 record(run, d, spec.learns()).map_err(|e| first_error.get_or_insert(e).clone()).ok()
             });
             match (found, first_error) {
