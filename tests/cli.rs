@@ -123,6 +123,43 @@ fn check_accepts_every_example() {
 }
 
 #[test]
+fn check_lint_and_fmt_take_directories() {
+    // A directory stands for every `.fzb` file below it, sorted, subdirectories included.
+    let dir = Scratch::new("check_lint_and_fmt_take_directories");
+    dir.write("b.fzb", "input x in [0, 1] {\n    A = triangle(0, 0, 1);\n}\n");
+    std::fs::create_dir_all(dir.path("sub")).unwrap();
+    dir.write("sub/a.fzb", "input y in [0, 1] { A = ; }\n");
+    dir.write("notes.txt", "not fzb\n");
+    let root = s(&dir.0).to_string();
+    for command in ["check", "lint"] {
+        let o = fzb([command, &root]);
+        let err = fails(&o);
+        let (good, bad) = (format!("{root}/b.fzb: "), format!("{root}/sub/a.fzb: 1 error"));
+        let (g, b) = (err.find(&good), err.find(&bad));
+        assert!(g.is_some() && b.is_some() && g < b, "{command}: both files, in order:\n{err}");
+        assert!(!err.contains("notes.txt"), "{command} reads `.fzb` files only:\n{err}");
+    }
+    // A directory with no `.fzb` file is an error, reported with the rest.
+    std::fs::create_dir_all(dir.path("empty")).unwrap();
+    let empty = s(&dir.path("empty")).to_string();
+    for command in [&["check"][..], &["lint"], &["fmt", "--check"]] {
+        let o = fzb(command.iter().copied().chain([empty.as_str(), "examples/ca_gs.fzb"]));
+        let err = fails(&o);
+        assert!(err.contains(&format!("no `.fzb` file below `{empty}`")), "{command:?}:\n{err}");
+        assert!(err.contains("examples/ca_gs.fzb") || command[0] == "fmt", "{command:?}:\n{err}");
+    }
+    // The examples, as a directory, check clean.
+    let o = fzb(["check", "examples"]);
+    ok(&o);
+    let err = stderr(&o);
+    let files = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/examples"))
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "fzb"))
+        .count();
+    assert_eq!(err.lines().filter(|l| l.ends_with(": ok")).count(), files, "{err}");
+}
+
+#[test]
 fn check_reports_a_syntax_error_as_json() {
     let dir = Scratch::new("check_reports_a_syntax_error_as_json");
     let file = dir.write("garbage.fzb", "garbage here { ;; }\nhierarchy {{{\n");

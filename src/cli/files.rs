@@ -1,5 +1,6 @@
 //! What the commands read from the disk besides their own arguments: `.fzb` files (through
-//! [`Disk`]) checked and compiled to a plan, environment files and a fold's subsets, a finished
+//! [`Disk`], a directory on the command line standing for those below it: [`fzb_files`]) checked
+//! and compiled to a plan, environment files and a fold's subsets, a finished
 //! `fzb learn` run's best-of-run policy, a finished `fzb evolve` run's best-of-run ruleset; and
 //! [`write_out`] for a command's result.
 
@@ -25,6 +26,40 @@ impl FileProvider for Disk {
     fn allows_absolute_use(&self) -> bool {
         std::env::var_os("FZB_ALLOW_ABSOLUTE_USE").is_some_and(|v| v == "1")
     }
+}
+
+/// The files named on a command line, each directory standing for every `.fzb` file below it
+/// (recursively, sorted), as `fzb check`, `fzb lint` and `fzb fmt` take them. An argument that is
+/// not a directory is kept as it is (the command reports what is wrong with it). The errors: a
+/// directory that cannot be read, or that has no `.fzb` file below it.
+pub(super) fn fzb_files(args: &[String]) -> (Vec<String>, Vec<String>) {
+    fn below(dir: &Path, out: &mut Vec<String>) -> std::io::Result<()> {
+        let mut entries: Vec<PathBuf> =
+            std::fs::read_dir(dir)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
+        entries.sort();
+        for entry in entries {
+            if entry.is_dir() {
+                below(&entry, out)?;
+            } else if entry.extension().is_some_and(|e| e == "fzb") {
+                out.push(entry.display().to_string());
+            }
+        }
+        Ok(())
+    }
+    let (mut files, mut errors) = (Vec::new(), Vec::new());
+    for arg in args {
+        if !Path::new(arg).is_dir() {
+            files.push(arg.clone());
+            continue;
+        }
+        let before = files.len();
+        match below(Path::new(arg), &mut files) {
+            Err(e) => errors.push(format!("cannot read `{arg}`: {e}")),
+            Ok(()) if files.len() == before => errors.push(format!("no `.fzb` file below `{arg}`")),
+            Ok(()) => {}
+        }
+    }
+    (files, errors)
 }
 
 /// Checks a file and compiles one of its hierarchies; diagnostics are printed on failure.

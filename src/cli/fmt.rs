@@ -7,7 +7,7 @@
 //! not be formatted; 0 otherwise.
 
 use std::io::{IsTerminal, Read};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use super::diagnostics::{Color, fail};
@@ -64,16 +64,14 @@ pub fn run(args: &FmtArgs) -> ExitCode {
             }
         };
     }
-    let mut files = Vec::new();
-    for arg in &args.files {
-        if let Err(e) = collect(Path::new(arg), &mut files) {
-            return fail(format!("cannot read `{arg}`: {e}"));
-        }
+    let (files, unread) = super::files::fzb_files(&args.files);
+    for e in &unread {
+        eprintln!("error: {e}");
     }
-    let mut failed = false;
-    for path in files {
-        let name = path.display().to_string();
-        let text = match super::read::bytes(&path).map(String::from_utf8) {
+    let mut failed = !unread.is_empty();
+    for name in files {
+        let path = Path::new(&name);
+        let text = match super::read::bytes(path).map(String::from_utf8) {
             Ok(Ok(text)) => text,
             Ok(Err(_)) => {
                 eprintln!("error: `{name}` is not valid UTF-8 text; left as it is");
@@ -93,7 +91,7 @@ pub fn run(args: &FmtArgs) -> ExitCode {
                 failed = true;
             }
             Ok(out) => {
-                if let Err(e) = std::fs::write(&path, out) {
+                if let Err(e) = std::fs::write(path, out) {
                     eprintln!("error: cannot write `{name}`: {e}");
                     failed = true;
                 }
@@ -106,25 +104,6 @@ pub fn run(args: &FmtArgs) -> ExitCode {
         }
     }
     if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
-}
-
-/// `path` itself, or every `.fzb` file below the directory `path`, sorted.
-fn collect(path: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    if !path.is_dir() {
-        out.push(path.to_path_buf());
-        return Ok(());
-    }
-    let mut entries: Vec<PathBuf> =
-        std::fs::read_dir(path)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
-    entries.sort();
-    for entry in entries {
-        if entry.is_dir() {
-            collect(&entry, out)?;
-        } else if entry.extension().is_some_and(|e| e == "fzb") {
-            out.push(entry);
-        }
-    }
-    Ok(())
 }
 
 fn report(refused: &fzb::fmt::Refused, color: bool) {

@@ -1,4 +1,5 @@
-//! `fzb lint FILE…`: check each file, lint it, print the diagnostics (issue 7).
+//! `fzb lint FILE…`: check each file, lint it, print the diagnostics (issue 7). A directory
+//! stands for every `.fzb` file below it.
 //!
 //! Levels given on the command line apply to every file (`--allow`, then `--warn`, then `--deny`);
 //! attributes in a file override them. Exit 1 when a file has errors or a denied lint fires, or
@@ -13,7 +14,7 @@ use super::files::Disk;
 
 #[derive(clap::Args)]
 pub struct LintArgs {
-    /// Files to lint.
+    /// Files or directories (every `.fzb` file below them) to lint.
     #[arg(required = true)]
     files: Vec<String>,
     /// How diagnostics are printed (`--format` is an old name of this option).
@@ -46,8 +47,12 @@ pub fn run(args: &LintArgs) -> ExitCode {
         }
     }
     let output = DiagnosticOutput { format: args.format, color: args.color };
-    let mut failed = false;
-    for path in &args.files {
+    let (files, unread) = super::files::fzb_files(&args.files);
+    for e in &unread {
+        eprintln!("error: {e}");
+    }
+    let mut failed = !unread.is_empty();
+    for path in &files {
         if let Some(why) = super::formats::refusal(path, "lint", false) {
             eprintln!("error: {why}");
             failed = true;

@@ -65,7 +65,7 @@ struct Cli {
 enum Command {
     /// Check .fzb files: report every error of every file, exit 1 if there is one.
     Check {
-        /// Files to check.
+        /// Files or directories (every `.fzb` file below them) to check.
         #[arg(required = true)]
         files: Vec<String>,
         #[command(flatten)]
@@ -211,9 +211,13 @@ fn man() -> ExitCode {
     write_out(None, &String::from_utf8_lossy(&page))
 }
 
-fn check(files: &[String], output: &DiagnosticOutput) -> ExitCode {
-    let mut failed = false;
-    for path in files {
+fn check(args: &[String], output: &DiagnosticOutput) -> ExitCode {
+    let (files, unread) = files::fzb_files(args);
+    for e in &unread {
+        eprintln!("error: {e}");
+    }
+    let mut failed = !unread.is_empty();
+    for path in &files {
         match formats::kind(path) {
             formats::Kind::Fzb => {}
             formats::Kind::Engine(f) => {

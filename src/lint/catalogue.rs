@@ -394,7 +394,7 @@ pub fn docs() -> String {
         "# Lints\n\n\
          <!-- Generated from src/lint/catalogue.rs by `FZB_UPDATE_DOCS=1 cargo test --test lint`; do not edit. -->\n\n\
          `fzb check` rejects what is invalid; `fzb lint FILE…` finds what is valid but almost certainly wrong. \
-         It reports only on the files it is given (a `use`d file is linted when it is given itself), with the \
+         It reports only on the files it is given (a directory: every `.fzb` file below it; a `use`d file is linted when it is given itself), with the \
          diagnostics of `fzb check` (`--format human|short|json`), and exits with 1 when a file has errors or a \
          denied lint fires.\n\n\
          **Levels.** Every lint is `allow` (silent), `warn` or `deny` (an error). The command line sets them for \
