@@ -243,6 +243,22 @@ fn a_tiny_spec_end_to_end() {
     assert!(!run_dir(&dir, "small-f1-s1").exists(), "nothing was run");
     let status = ok(&fzb(&["experiment", "status", spec]));
     assert!(status.contains("1 run is complete in the results directory only"), "{status}");
+    // Several specs: each one's table, then their sums; one that cannot be read fails the
+    // command, not the others' tables. JSON: one object a line.
+    let missing = dir.join("missing.toml");
+    let o = fzb(&["experiment", "status", spec, spec, missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert_eq!(out.matches("tiny: 4 of 4 runs complete").count(), 2, "{out}");
+    assert!(
+        out.contains("all 2 specs: 8 of 8 runs complete, 0 running, 0 stopped midway, 0 not started; "),
+        "{out}"
+    );
+    assert!(err.contains("missing.toml"), "{err}");
+    let lines = ok(&fzb(&["experiment", "status", spec, spec, "--format", "json"]));
+    let objects: Vec<Value> = lines.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(objects.len(), 2, "{lines}");
+    assert_eq!(objects[0]["experiment"], "tiny");
     // Without --skip-completed the run is run again, to the same summary.
     let kept = std::fs::read_to_string(dir.join("results/tiny/small-f1-s1/summary.json")).unwrap();
     ok(&fzb(&["experiment", "run", spec, "--id", "small-f1-s1", "--threads", "1"]));

@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use fzb::experiment::report::{self, Record};
-use fzb::experiment::status::{RunState, Status};
+use fzb::experiment::status::{RunState, Status, Totals};
 use fzb::experiment::{Run, Spec, shell_words};
 use fzb::ge::Problem;
 
@@ -43,10 +43,12 @@ pub enum ExperimentCommand {
     /// Run one run of a spec (--index, --id, or the Slurm array index), or all of them (--all).
     Run(RunArgs),
     /// How far a campaign has got: per condition, runs complete, running, stopped midway and
-    /// not started, the CPU time spent and an estimate of what is left.
+    /// not started, the CPU time spent and an estimate of what is left (several specs: each,
+    /// then their sums).
     Status {
-        /// The experiment spec (experiments/*.toml).
-        spec: String,
+        /// The experiment specs (experiments/*.toml).
+        #[arg(required = true)]
+        specs: Vec<String>,
         /// How the status is printed.
         #[arg(long, value_enum, default_value_t = PlanFormat::Text)]
         format: PlanFormat,
@@ -124,7 +126,7 @@ pub fn run(cmd: &ExperimentCommand) -> ExitCode {
     let result = match cmd {
         ExperimentCommand::Plan { spec, format, ids } => plan(spec, *format, *ids),
         ExperimentCommand::Run(args) => run_cmd(args),
-        ExperimentCommand::Status { spec, format } => status(spec, *format),
+        ExperimentCommand::Status { specs, format } => status(specs, *format),
         ExperimentCommand::Report(args) => report_cmd(args),
     };
     match result {
@@ -180,7 +182,45 @@ fn plan(path: &str, format: PlanFormat, ids: bool) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
+/// Prints the status of each spec (text: each table, then, for several, their sums; JSON: one
+/// object a line). A spec that cannot be read is reported and the others printed (exit 1).
+fn status(paths: &[String], format: PlanFormat) -> Result<ExitCode, String> {
+    let mut statuses = Vec::new();
+    let mut failed = false;
+    for path in paths {
+        match status_of(path) {
+            Ok(s) => statuses.push(s),
+            Err(e) => {
+                eprintln!("error: {e}");
+                failed = true;
+            }
+        }
+    }
+    for (k, s) in statuses.iter().enumerate() {
+        match format {
+            PlanFormat::Text if k > 0 => print!("\n{}", s.text()),
+            PlanFormat::Text => print!("{}", s.text()),
+            PlanFormat::Json => println!("{}", serde_json::to_value(s).expect("statuses serialise")),
+        }
+    }
+    if matches!(format, PlanFormat::Text) && statuses.len() > 1 {
+        let t = Totals::sum(&statuses.iter().map(Status::totals).collect::<Vec<_>>());
+        let unestimated = match t.unestimated {
+            0 => String::new(),
+            n => format!(" ({n} unfinished runs without a finished run of their condition left out)"),
+        };
+        println!(
+            "\n{}; {:.2} CPU-h spent, {:.2} CPU-h left{unestimated}",
+            t.headline(&format!("all {} specs", statuses.len())),
+            t.cpu_seconds / 3600.0,
+            t.cpu_seconds_left / 3600.0
+        );
+    }
+    Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+/// One spec's status, from its run directories and results copies.
+fn status_of(path: &str) -> Result<Status, String> {
     let (spec, planned) = sources(path)?;
     let states: Vec<RunState> = planned
         .iter()
@@ -198,12 +238,7 @@ fn status(path: &str, format: PlanFormat) -> Result<ExitCode, String> {
         })
         .collect();
     let runs: Vec<Run> = planned.into_iter().map(|p| p.run).collect();
-    let s = Status::of(&spec, &runs, &states);
-    match format {
-        PlanFormat::Text => print!("{}", s.text()),
-        PlanFormat::Json => println!("{:#}", serde_json::to_value(&s).expect("statuses serialise")),
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(Status::of(&spec, &runs, &states))
 }
 
 fn pick<'a>(runs: &'a [Run], args: &RunArgs) -> Result<&'a Run, String> {

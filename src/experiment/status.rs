@@ -15,8 +15,8 @@ use crate::stats::median;
 #[serde(rename_all = "snake_case")]
 pub enum RunState {
     /// `complete.json` is written; its CPU seconds, when it records them; whether the run
-    /// directory holds it (else only the results copy does, and `--skip-completed`, which looks
-    /// in the run directory, would run it again).
+    /// directory holds it (else only the results copy does: the networks are gone, and
+    /// `--skip-completed` skips the run all the same).
     Complete {
         cpu_seconds: Option<f64>,
         in_run_dir: bool,
@@ -57,7 +57,67 @@ pub struct Status {
     pub stopped: Vec<String>,
 }
 
+/// Sums over conditions (the `total` row of [`Status::text`]) or over specs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Totals {
+    pub runs: usize,
+    pub complete: usize,
+    pub running: usize,
+    pub stopped: usize,
+    pub not_started: usize,
+    pub cpu_seconds: f64,
+    /// The estimate for the unfinished runs whose condition has a finished run.
+    pub cpu_seconds_left: f64,
+    /// Unfinished runs of conditions with no finished run yet: left out of the estimate.
+    pub unestimated: usize,
+}
+
+impl Totals {
+    /// The sums of `all`.
+    pub fn sum<'a>(all: impl IntoIterator<Item = &'a Totals>) -> Totals {
+        all.into_iter().fold(Totals::default(), |a, t| Totals {
+            runs: a.runs + t.runs,
+            complete: a.complete + t.complete,
+            running: a.running + t.running,
+            stopped: a.stopped + t.stopped,
+            not_started: a.not_started + t.not_started,
+            cpu_seconds: a.cpu_seconds + t.cpu_seconds,
+            cpu_seconds_left: a.cpu_seconds_left + t.cpu_seconds_left,
+            unestimated: a.unestimated + t.unestimated,
+        })
+    }
+
+    /// `LABEL: C of R runs complete, … not started` (the first line of [`Status::text`]).
+    pub fn headline(&self, label: &str) -> String {
+        format!(
+            "{label}: {} of {} runs complete, {} running, {} stopped midway, {} not started",
+            self.complete, self.runs, self.running, self.stopped, self.not_started
+        )
+    }
+}
+
+impl ConditionStatus {
+    fn totals(&self) -> Totals {
+        let unfinished = self.runs - self.complete;
+        Totals {
+            runs: self.runs,
+            complete: self.complete,
+            running: self.running,
+            stopped: self.stopped,
+            not_started: self.not_started,
+            cpu_seconds: self.cpu_seconds,
+            cpu_seconds_left: self.cpu_seconds_left.unwrap_or(0.0),
+            unestimated: if self.cpu_seconds_left.is_none() { unfinished } else { 0 },
+        }
+    }
+}
+
 impl Status {
+    /// The sums over the conditions.
+    pub fn totals(&self) -> Totals {
+        Totals::sum(&self.conditions.iter().map(ConditionStatus::totals).collect::<Vec<_>>())
+    }
+
     /// The status of `runs` (the spec's plan), `states[i]` being `runs[i]`'s.
     pub fn of(spec: &Spec, runs: &[Run], states: &[RunState]) -> Status {
         let mut conditions: Vec<ConditionStatus> = spec
@@ -110,14 +170,9 @@ impl Status {
 
     /// The table `fzb experiment status` prints.
     pub fn text(&self) -> String {
-        let total = |f: fn(&ConditionStatus) -> usize| self.conditions.iter().map(f).sum::<usize>();
-        let (runs, complete) = (total(|c| c.runs), total(|c| c.complete));
-        let (running, stopped, not_started) =
-            (total(|c| c.running), total(|c| c.stopped), total(|c| c.not_started));
-        let mut s = format!(
-            "{}: {complete} of {runs} runs complete, {running} running, {stopped} stopped midway, {not_started} not started\n\n",
-            self.experiment
-        );
+        let t = self.totals();
+        let Totals { runs, complete, running, stopped, not_started, .. } = t;
+        let mut s = format!("{}\n\n", t.headline(&self.experiment));
         let width = self.conditions.iter().map(|c| c.name.len()).chain([9]).max().unwrap_or(9);
         s.push_str(&format!(
             "{:<width$}  {:>5}  {:>8}  {:>7}  {:>7}  {:>11}  {:>11}  {:>13}  {:>10}\n",
@@ -146,14 +201,7 @@ impl Status {
                 hours(c.cpu_seconds_left),
             ));
         }
-        let spent: f64 = self.conditions.iter().map(|c| c.cpu_seconds).sum();
-        let left: f64 = self.conditions.iter().filter_map(|c| c.cpu_seconds_left).sum();
-        let unknown: usize = self
-            .conditions
-            .iter()
-            .filter(|c| c.cpu_seconds_left.is_none())
-            .map(|c| c.runs - c.complete)
-            .sum();
+        let (spent, left, unknown) = (t.cpu_seconds, t.cpu_seconds_left, t.unestimated);
         s.push_str(&format!(
             "{:<width$}  {runs:>5}  {complete:>8}  {running:>7}  {stopped:>7}  {not_started:>11}  {:>11}  {:>13}  {:>10}\n",
             "total",
@@ -174,7 +222,7 @@ impl Status {
             "\nCPU-s per run: the median of the condition's finished runs (`complete.json`). CPU-h left: that median \
              for each unfinished run, a running or stopped one counted whole.\n",
         );
-        let results_only = total(|c| c.complete_in_results_only);
+        let results_only: usize = self.conditions.iter().map(|c| c.complete_in_results_only).sum();
         if results_only > 0 {
             s.push_str(&format!(
                 "{} complete in the results directory only (small files, no networks); `--skip-completed` skips {}.\n",
