@@ -30,9 +30,10 @@ impl FileProvider for Disk {
 
 /// The files named on a command line, each directory standing for every `.fzb` file below it
 /// (recursively, sorted), as `fzb check`, `fzb lint` and `fzb fmt` take them. An argument that is
-/// not a directory is kept as it is (the command reports what is wrong with it). The errors: a
-/// directory that cannot be read, or that has no `.fzb` file below it.
-pub(super) fn fzb_files(args: &[String]) -> (Vec<String>, Vec<String>) {
+/// not a directory is kept as it is (the command reports what is wrong with it). A directory
+/// that cannot be read, or has no `.fzb` file below it, is an error printed to standard error;
+/// the flag returned says whether there was one (the command goes on with the other files).
+pub(super) fn fzb_files(args: &[String]) -> (Vec<String>, bool) {
     fn below(dir: &Path, out: &mut Vec<String>) -> std::io::Result<()> {
         let mut entries: Vec<PathBuf> =
             std::fs::read_dir(dir)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
@@ -46,20 +47,22 @@ pub(super) fn fzb_files(args: &[String]) -> (Vec<String>, Vec<String>) {
         }
         Ok(())
     }
-    let (mut files, mut errors) = (Vec::new(), Vec::new());
+    let (mut files, mut failed) = (Vec::new(), false);
     for arg in args {
         if !Path::new(arg).is_dir() {
             files.push(arg.clone());
             continue;
         }
         let before = files.len();
-        match below(Path::new(arg), &mut files) {
-            Err(e) => errors.push(format!("cannot read `{arg}`: {e}")),
-            Ok(()) if files.len() == before => errors.push(format!("no `.fzb` file below `{arg}`")),
-            Ok(()) => {}
-        }
+        let error = match below(Path::new(arg), &mut files) {
+            Err(e) => format!("cannot read `{arg}`: {e}"),
+            Ok(()) if files.len() == before => format!("no `.fzb` file below `{arg}`"),
+            Ok(()) => continue,
+        };
+        eprintln!("error: {error}");
+        failed = true;
     }
-    (files, errors)
+    (files, failed)
 }
 
 /// Checks a file and compiles one of its hierarchies; diagnostics are printed on failure.

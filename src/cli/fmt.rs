@@ -64,11 +64,7 @@ pub fn run(args: &FmtArgs) -> ExitCode {
             }
         };
     }
-    let (files, unread) = super::files::fzb_files(&args.files);
-    for e in &unread {
-        eprintln!("error: {e}");
-    }
-    let mut failed = !unread.is_empty();
+    let (files, mut failed) = super::files::fzb_files(&args.files);
     for name in files {
         let path = Path::new(&name);
         let text = match super::read::bytes(path).map(String::from_utf8) {

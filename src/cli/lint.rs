@@ -47,11 +47,7 @@ pub fn run(args: &LintArgs) -> ExitCode {
         }
     }
     let output = DiagnosticOutput { format: args.format, color: args.color };
-    let (files, unread) = super::files::fzb_files(&args.files);
-    for e in &unread {
-        eprintln!("error: {e}");
-    }
-    let mut failed = !unread.is_empty();
+    let (files, mut failed) = super::files::fzb_files(&args.files);
     for path in &files {
         if let Some(why) = super::formats::refusal(path, "lint", false) {
             eprintln!("error: {why}");

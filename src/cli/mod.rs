@@ -212,11 +212,7 @@ fn man() -> ExitCode {
 }
 
 fn check(args: &[String], output: &DiagnosticOutput) -> ExitCode {
-    let (files, unread) = files::fzb_files(args);
-    for e in &unread {
-        eprintln!("error: {e}");
-    }
-    let mut failed = !unread.is_empty();
+    let (files, mut failed) = files::fzb_files(args);
     for path in &files {
         match formats::kind(path) {
             formats::Kind::Fzb => {}
