@@ -142,6 +142,10 @@ pub struct ConditionRow {
     /// snapshot that did.
     pub effective_runs: usize,
     pub effective_median: Option<f64>,
+    /// Whether runs stay there (seed §7.4.4's "converge"): of the snapshots after a run's first
+    /// at the `effective` reward, the share still at it; the mean over the runs that have such
+    /// snapshots.
+    pub stays_effective: Option<f64>,
     pub seconds_per_run: f64,
     /// Mean ± sd of the last snapshot's test reward, where every run of the condition records it.
     pub last_test: Option<(f64, f64)>,
@@ -371,6 +375,8 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
                 .iter()
                 .filter_map(|r| r.curve.iter().find(|p| p.1 >= spec.effective).map(|p| p.0))
                 .collect();
+            let stays: Vec<f64> =
+                rs.iter().filter_map(|r| stays_effective(&r.curve, spec.effective)).collect();
             ConditionRow {
                 name: c.name.clone(),
                 runs: rs.len(),
@@ -379,6 +385,7 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
                 seed_test: t_table.and_then(|t| t.mean(&c.seed_label)),
                 effective_runs: firsts.len(),
                 effective_median: median(&mut firsts),
+                stays_effective: (!stays.is_empty()).then(|| mean_sd(&stays).0),
                 seconds_per_run: mean_sd(&col(|r| r.seconds)).0,
                 last_test: rs
                     .iter()
@@ -487,6 +494,14 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
     }
 }
 
+/// Of the snapshots of `curve` after its first at `effective` or above, the share still there;
+/// `None` when it never gets there or that was its last snapshot.
+fn stays_effective(curve: &[(f64, f64)], effective: f64) -> Option<f64> {
+    let first = curve.iter().position(|p| p.1 >= effective)?;
+    let later = &curve[first + 1..];
+    (!later.is_empty()).then(|| later.iter().filter(|p| p.1 >= effective).count() as f64 / later.len() as f64)
+}
+
 fn pm((m, sd): (f64, f64)) -> String {
     if m.is_nan() { "—".into() } else { format!("{m:.1} ± {sd:.1}") }
 }
@@ -516,8 +531,10 @@ pub fn markdown(r: &Report) -> String {
         r.x
     ));
     for c in &r.conditions {
+        let stays =
+            c.stays_effective.map_or(String::new(), |f| format!("; then {:.0} % of snapshots", 100.0 * f));
         let first = match c.effective_median {
-            Some(x) => format!("{x} ({}/{} runs)", c.effective_runs, c.runs),
+            Some(x) => format!("{x} ({}/{} runs{stays})", c.effective_runs, c.runs),
             None if c.runs == 0 => "—".into(),
             None => format!("never (0/{} runs)", c.runs),
         };
@@ -539,6 +556,12 @@ pub fn markdown(r: &Report) -> String {
     for b in &r.baselines {
         let last_cell = if last { " — |" } else { "" };
         s.push_str(&format!("| {} (baseline) | — | {} | — | — |{last_cell} — | — |\n", b.name, pm(b.test)));
+    }
+    if r.conditions.iter().any(|c| c.stays_effective.is_some()) {
+        s.push_str(&format!(
+            "\nFirst validation ≥ {}: the median {} of each run's first snapshot there, the runs that got there, and the share of their later snapshots still there (mean over runs).\n",
+            r.effective, r.x
+        ));
     }
     let tested = r.conditions.iter().filter(|c| c.last_test_p.is_some()).count();
     if tested > 0 {
@@ -812,6 +835,17 @@ mod tests {
         partial[2].last_test = None;
         assert_eq!(last_against_best(&partial, 0), None);
         assert_eq!(last_against_best(&rs, 1), None, "a condition without runs");
+    }
+
+    #[test]
+    fn staying_effective_counts_the_snapshots_after_the_first_there() {
+        let curve = |v: &[f64]| v.iter().enumerate().map(|(k, &y)| (k as f64, y)).collect::<Vec<_>>();
+        // First at 140 is the second snapshot; of the four after it, two are still there
+        // (140 itself counts).
+        assert_eq!(stays_effective(&curve(&[100.0, 145.0, 130.0, 140.0, 149.0, 0.0]), 140.0), Some(0.5));
+        assert_eq!(stays_effective(&curve(&[100.0, 120.0]), 140.0), None, "never there");
+        assert_eq!(stays_effective(&curve(&[100.0, 141.0]), 140.0), None, "no snapshot after");
+        assert_eq!(stays_effective(&curve(&[141.0, 142.0, 143.0]), 140.0), Some(1.0));
     }
 
     #[test]
