@@ -204,7 +204,7 @@ fn status(paths: &[String], format: PlanFormat) -> Result<ExitCode, String> {
         }
     }
     if matches!(format, PlanFormat::Text) && statuses.len() > 1 {
-        let t = Totals::sum(&statuses.iter().map(Status::totals).collect::<Vec<_>>());
+        let t = Totals::sum(statuses.iter().map(Status::totals));
         let unestimated = match t.unestimated {
             0 => String::new(),
             n => format!(" ({n} unfinished runs without a finished run of their condition left out)"),

@@ -58,7 +58,7 @@ pub struct Status {
 }
 
 /// Sums over conditions (the `total` row of [`Status::text`]) or over specs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Totals {
     pub runs: usize,
     pub complete: usize,
@@ -74,7 +74,7 @@ pub struct Totals {
 
 impl Totals {
     /// The sums of `all`.
-    pub fn sum<'a>(all: impl IntoIterator<Item = &'a Totals>) -> Totals {
+    pub fn sum(all: impl IntoIterator<Item = Totals>) -> Totals {
         all.into_iter().fold(Totals::default(), |a, t| Totals {
             runs: a.runs + t.runs,
             complete: a.complete + t.complete,
@@ -115,7 +115,7 @@ impl ConditionStatus {
 impl Status {
     /// The sums over the conditions.
     pub fn totals(&self) -> Totals {
-        Totals::sum(&self.conditions.iter().map(ConditionStatus::totals).collect::<Vec<_>>())
+        Totals::sum(self.conditions.iter().map(ConditionStatus::totals))
     }
 
     /// The status of `runs` (the spec's plan), `states[i]` being `runs[i]`'s.
