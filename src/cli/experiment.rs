@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use fzb::experiment::report::{self, Record};
-use fzb::experiment::status::{RunState, Status, Totals};
+use fzb::experiment::status::{RunState, Status};
 use fzb::experiment::{Run, Spec, shell_words};
 use fzb::ge::Problem;
 
@@ -196,25 +196,13 @@ fn status(paths: &[String], format: PlanFormat) -> Result<ExitCode, String> {
             }
         }
     }
-    for (k, s) in statuses.iter().enumerate() {
-        match format {
-            PlanFormat::Text if k > 0 => print!("\n{}", s.text()),
-            PlanFormat::Text => print!("{}", s.text()),
-            PlanFormat::Json => println!("{}", serde_json::to_value(s).expect("statuses serialise")),
+    match format {
+        PlanFormat::Text => print!("{}", Status::text_of_all(&statuses)),
+        PlanFormat::Json => {
+            for s in &statuses {
+                println!("{}", serde_json::to_value(s).expect("statuses serialise"));
+            }
         }
-    }
-    if matches!(format, PlanFormat::Text) && statuses.len() > 1 {
-        let t = Totals::sum(statuses.iter().map(Status::totals));
-        let unestimated = match t.unestimated {
-            0 => String::new(),
-            n => format!(" ({n} unfinished runs without a finished run of their condition left out)"),
-        };
-        println!(
-            "\n{}; {:.2} CPU-h spent, {:.2} CPU-h left{unestimated}",
-            t.headline(&format!("all {} specs", statuses.len())),
-            t.cpu_seconds / 3600.0,
-            t.cpu_seconds_left / 3600.0
-        );
     }
     Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }

@@ -371,12 +371,10 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
         .map(|(k, c)| {
             let rs: Vec<&Record> = records.iter().filter(|r| r.condition == k).collect();
             let col = |f: fn(&Record) -> f64| rs.iter().map(|r| f(r)).collect::<Vec<_>>();
-            let mut firsts: Vec<f64> = rs
-                .iter()
-                .filter_map(|r| r.curve.iter().find(|p| p.1 >= spec.effective).map(|p| p.0))
-                .collect();
-            let stays: Vec<f64> =
-                rs.iter().filter_map(|r| stays_effective(&r.curve, spec.effective)).collect();
+            let reached: Vec<(f64, Option<f64>)> =
+                rs.iter().filter_map(|r| reaching_effective(&r.curve, spec.effective)).collect();
+            let mut firsts: Vec<f64> = reached.iter().map(|r| r.0).collect();
+            let stays: Vec<f64> = reached.iter().filter_map(|r| r.1).collect();
             ConditionRow {
                 name: c.name.clone(),
                 runs: rs.len(),
@@ -494,12 +492,14 @@ pub fn build(spec: &Spec, records: &[Record], baselines: Vec<Baseline>, anova_se
     }
 }
 
-/// Of the snapshots of `curve` after its first at `effective` or above, the share still there;
-/// `None` when it never gets there or that was its last snapshot.
-fn stays_effective(curve: &[(f64, f64)], effective: f64) -> Option<f64> {
+/// Where `curve` first gets to `effective` or above (its x), and of the snapshots after that the
+/// share still there (`None` when that was its last snapshot); `None` when it never gets there.
+fn reaching_effective(curve: &[(f64, f64)], effective: f64) -> Option<(f64, Option<f64>)> {
     let first = curve.iter().position(|p| p.1 >= effective)?;
     let later = &curve[first + 1..];
-    (!later.is_empty()).then(|| later.iter().filter(|p| p.1 >= effective).count() as f64 / later.len() as f64)
+    let stays = (!later.is_empty())
+        .then(|| later.iter().filter(|p| p.1 >= effective).count() as f64 / later.len() as f64);
+    Some((curve[first].0, stays))
 }
 
 fn pm((m, sd): (f64, f64)) -> String {
@@ -840,12 +840,20 @@ mod tests {
     #[test]
     fn staying_effective_counts_the_snapshots_after_the_first_there() {
         let curve = |v: &[f64]| v.iter().enumerate().map(|(k, &y)| (k as f64, y)).collect::<Vec<_>>();
-        // First at 140 is the second snapshot; of the four after it, two are still there
-        // (140 itself counts).
-        assert_eq!(stays_effective(&curve(&[100.0, 145.0, 130.0, 140.0, 149.0, 0.0]), 140.0), Some(0.5));
-        assert_eq!(stays_effective(&curve(&[100.0, 120.0]), 140.0), None, "never there");
-        assert_eq!(stays_effective(&curve(&[100.0, 141.0]), 140.0), None, "no snapshot after");
-        assert_eq!(stays_effective(&curve(&[141.0, 142.0, 143.0]), 140.0), Some(1.0));
+        // First at 140 is the second snapshot (x = 1); of the four after it, two are still
+        // there (140 itself counts).
+        let stays = |v: &[f64]| reaching_effective(&curve(v), 140.0).and_then(|r| r.1);
+        assert_eq!(
+            reaching_effective(&curve(&[100.0, 145.0, 130.0, 140.0, 149.0, 0.0]), 140.0),
+            Some((1.0, Some(0.5)))
+        );
+        assert_eq!(reaching_effective(&curve(&[100.0, 120.0]), 140.0), None, "never there");
+        assert_eq!(
+            reaching_effective(&curve(&[100.0, 141.0]), 140.0),
+            Some((1.0, None)),
+            "no snapshot after"
+        );
+        assert_eq!(stays(&[141.0, 142.0, 143.0]), Some(1.0));
     }
 
     #[test]

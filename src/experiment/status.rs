@@ -118,6 +118,26 @@ impl Status {
         Totals::sum(self.conditions.iter().map(ConditionStatus::totals))
     }
 
+    /// What `fzb experiment status SPEC…` prints: each spec's table and, for several, a line of
+    /// their sums.
+    pub fn text_of_all(statuses: &[Status]) -> String {
+        let mut s = statuses.iter().map(Status::text).collect::<Vec<_>>().join("\n");
+        if statuses.len() > 1 {
+            let t = Totals::sum(statuses.iter().map(Status::totals));
+            let unestimated = match t.unestimated {
+                0 => String::new(),
+                n => format!(" ({n} unfinished runs without a finished run of their condition left out)"),
+            };
+            s.push_str(&format!(
+                "\n{}; {:.2} CPU-h spent, {:.2} CPU-h left{unestimated}\n",
+                t.headline(&format!("all {} specs", statuses.len())),
+                t.cpu_seconds / 3600.0,
+                t.cpu_seconds_left / 3600.0
+            ));
+        }
+        s
+    }
+
     /// The status of `runs` (the spec's plan), `states[i]` being `runs[i]`'s.
     pub fn of(spec: &Spec, runs: &[Run], states: &[RunState]) -> Status {
         let mut conditions: Vec<ConditionStatus> = spec
