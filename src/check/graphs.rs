@@ -27,57 +27,30 @@ impl Checker<'_> {
 
     /// Reports every cycle through `children` once (at the edge that closes it).
     pub(super) fn behavior_cycles(&mut self) {
-        let n = self.model.behaviors.len();
-        let mut state = vec![0u8; n]; // 0 new, 1 on stack, 2 done
-        for start in 0..n {
-            if state[start] != 0 {
-                continue;
-            }
-            // Iterative DFS: (node, next child index).
-            let mut stack = vec![(start, 0usize)];
-            state[start] = 1;
-            while let Some(&mut (node, ref mut next)) = stack.last_mut() {
-                let children = self.model.behaviors[node].children().to_vec();
-                if *next < children.len() {
-                    let child = children[*next].0 as usize;
-                    let i = *next;
-                    *next += 1;
-                    match state[child] {
-                        0 => {
-                            state[child] = 1;
-                            stack.push((child, 0));
-                        }
-                        1 => {
-                            let path: Vec<&str> = stack
-                                .iter()
-                                .skip_while(|(b, _)| *b != child)
-                                .map(|(b, _)| self.model.behaviors[*b].name.as_str())
-                                .chain(std::iter::once(self.model.behaviors[child].name.as_str()))
-                                .collect();
-                            let span = self
-                                .child_spans
-                                .get(&BehaviorId(node as u32))
-                                .and_then(|s| s.get(i))
-                                .copied();
-                            let span = span.unwrap_or(self.model.behaviors[node].span);
-                            let d = Diagnostic::error(
-                                CheckCode::HierarchyCycle,
-                                format!("behavior cycle: {}", path.join(" → ")),
-                                span,
-                                "this child closes the cycle",
-                            )
-                            .with_help("a behavior hierarchy must be acyclic: a behavior cannot modulate its own ancestor");
-                            self.diags.push(d);
-                            for b in stack.iter().map(|(b, _)| *b) {
-                                self.behavior_ok[b] = false;
-                            }
-                        }
-                        _ => {}
-                    }
-                } else {
-                    state[node] = 2;
-                    stack.pop();
-                }
+        let edges: Vec<Vec<usize>> = self
+            .model
+            .behaviors
+            .iter()
+            .map(|b| b.children().iter().map(|c| c.0 as usize).collect())
+            .collect();
+        for cycle in cycles(&edges) {
+            let path: Vec<&str> = cycle.path().map(|b| self.model.behaviors[b].name.as_str()).collect();
+            let span = self
+                .child_spans
+                .get(&BehaviorId(cycle.from as u32))
+                .and_then(|s| s.get(cycle.index))
+                .copied();
+            let span = span.unwrap_or(self.model.behaviors[cycle.from].span);
+            let d = Diagnostic::error(
+                CheckCode::HierarchyCycle,
+                format!("behavior cycle: {}", path.join(" → ")),
+                span,
+                "this child closes the cycle",
+            )
+            .with_help("a behavior hierarchy must be acyclic: a behavior cannot modulate its own ancestor");
+            self.diags.push(d);
+            for &b in &cycle.stack {
+                self.behavior_ok[b] = false;
             }
         }
     }
@@ -108,45 +81,74 @@ impl Checker<'_> {
                 }
             }
         }
-        let mut state = vec![0u8; n];
-        for start in 0..n {
-            if state[start] != 0 {
+        for cycle in cycles(&edges) {
+            let path: Vec<&str> = cycle.path().map(|v| self.model.variables[v].name.as_str()).collect();
+            let d = Diagnostic::error(
+                CheckCode::SensorCycle,
+                format!("sensor cycle: {}", path.join(" → ")),
+                self.model.variables[cycle.to].span,
+                "depends on itself",
+            )
+            .with_help("a sensor may read only inputs and lower sensors");
+            self.diags.push(d);
+        }
+    }
+}
+
+/// A cycle [`cycles`] found: the edge `from → to`, `from`'s `index`th, closes it; `stack` is the
+/// search's path from where it started to `from`, and holds `to`.
+struct Cycle {
+    stack: Vec<usize>,
+    from: usize,
+    index: usize,
+    to: usize,
+}
+
+impl Cycle {
+    /// The cycle's nodes in order, from `to` round to `to` again.
+    fn path(&self) -> impl Iterator<Item = usize> + '_ {
+        self.stack.iter().copied().skip_while(|&v| v != self.to).chain(std::iter::once(self.to))
+    }
+}
+
+/// Every back edge of an iterative depth-first search of the graph `edges` (node → the nodes
+/// its edges lead to), starting at each unvisited node in order: every cycle is found once, at
+/// the edge that closes it, in the order the search meets them.
+fn cycles(edges: &[Vec<usize>]) -> Vec<Cycle> {
+    const NEW: u8 = 0;
+    const ON_STACK: u8 = 1;
+    const DONE: u8 = 2;
+    let mut state = vec![NEW; edges.len()];
+    let mut found = Vec::new();
+    for start in 0..edges.len() {
+        if state[start] != NEW {
+            continue;
+        }
+        // (node, index of its next edge)
+        let mut stack = vec![(start, 0usize)];
+        state[start] = ON_STACK;
+        while let Some(&mut (node, ref mut next)) = stack.last_mut() {
+            let Some(&to) = edges[node].get(*next) else {
+                state[node] = DONE;
+                stack.pop();
                 continue;
-            }
-            let mut stack = vec![(start, 0usize)];
-            state[start] = 1;
-            while let Some(&mut (node, ref mut next)) = stack.last_mut() {
-                if *next < edges[node].len() {
-                    let to = edges[node][*next];
-                    *next += 1;
-                    match state[to] {
-                        0 => {
-                            state[to] = 1;
-                            stack.push((to, 0));
-                        }
-                        1 => {
-                            let path: Vec<&str> = stack
-                                .iter()
-                                .skip_while(|(v, _)| *v != to)
-                                .map(|(v, _)| self.model.variables[*v].name.as_str())
-                                .chain(std::iter::once(self.model.variables[to].name.as_str()))
-                                .collect();
-                            let d = Diagnostic::error(
-                                CheckCode::SensorCycle,
-                                format!("sensor cycle: {}", path.join(" → ")),
-                                self.model.variables[to].span,
-                                "depends on itself",
-                            )
-                            .with_help("a sensor may read only inputs and lower sensors");
-                            self.diags.push(d);
-                        }
-                        _ => {}
-                    }
-                } else {
-                    state[node] = 2;
-                    stack.pop();
+            };
+            let index = *next;
+            *next += 1;
+            match state[to] {
+                NEW => {
+                    state[to] = ON_STACK;
+                    stack.push((to, 0));
                 }
+                ON_STACK => found.push(Cycle {
+                    stack: stack.iter().map(|&(v, _)| v).collect(),
+                    from: node,
+                    index,
+                    to,
+                }),
+                _ => {}
             }
         }
     }
+    found
 }
