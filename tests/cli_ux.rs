@@ -344,6 +344,27 @@ fn exit_codes_are_distinct_and_documented() {
     let (_, err) =
         exits(&fzb(["score", "examples/ca_gs.fzb", "--task", "ca-gs-2d", "--envs", &dir.path("none")]), 3);
     assert!(err.contains("fzb envs generate"), "{err}");
+    // The runners check for the sets before any work, and start no run directory.
+    for runner in ["learn", "evolve"] {
+        let out = dir.path(runner);
+        let (_, err) = exits(
+            &fzb([
+                runner,
+                "examples/ca_gs.fzb",
+                "--behavior",
+                "ca_gs",
+                "--task",
+                "ca-gs-2d",
+                "--envs",
+                &dir.path("none"),
+                "--out",
+                &out,
+            ]),
+            3,
+        );
+        assert!(err.contains("environments of `ca-gs-2d` are missing"), "{runner}: {err}");
+        assert!(!Path::new(&out).exists(), "{runner} made its run directory");
+    }
     let readme = std::fs::read_to_string("README.md").unwrap();
     assert!(readme.contains("| 3 |") && readme.contains("I/O"), "README documents the exit codes");
 }

@@ -161,15 +161,7 @@ fn config(args: &EvolveArgs) -> Result<Config, String> {
 }
 
 pub fn evolve(args: &EvolveArgs) -> ExitCode {
-    if let Ok(task) = super::suggest::task(&args.run.task) {
-        if let Err(code) = super::files::envs_present(&args.run.envs, &task) {
-            return code;
-        }
-    }
-    match evolve_inner(args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e),
-    }
+    args.run.exit_code(|| evolve_inner(args))
 }
 
 fn evolve_inner(args: &EvolveArgs) -> Result<(), String> {

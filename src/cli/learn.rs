@@ -11,7 +11,6 @@ use fzb::rl::{
 };
 use fzb::sim::Task;
 
-use super::diagnostics::fail;
 use super::files::{Disk, FoldEnvs};
 use super::run_dir::{LearnRun, Progress, RunArgs, RunDir, RunKind, RunSummary};
 
@@ -52,15 +51,7 @@ fn parse_modulation(s: &str) -> Result<Modulation, String> {
 }
 
 pub fn run(args: &LearnArgs) -> ExitCode {
-    if let Ok(task) = super::suggest::task(&args.run.task) {
-        if let Err(code) = super::files::envs_present(&args.run.envs, &task) {
-            return code;
-        }
-    }
-    match learn(args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e),
-    }
+    args.run.exit_code(|| learn(args))
 }
 
 fn learn(args: &LearnArgs) -> Result<(), String> {

@@ -92,6 +92,21 @@ impl RunArgs {
         Ok(())
     }
 
+    /// Runs `body` unless the task's environment sets are missing from `--envs` (exit 3, with the
+    /// way to make them; an unknown task is left to `body`'s own error), and maps its result to
+    /// the exit code.
+    pub fn exit_code(&self, body: impl FnOnce() -> Result<(), String>) -> std::process::ExitCode {
+        if let Ok(task) = super::suggest::task(&self.task) {
+            if let Err(code) = super::files::envs_present(&self.envs, &task) {
+                return code;
+            }
+        }
+        match body() {
+            Ok(()) => std::process::ExitCode::SUCCESS,
+            Err(e) => super::diagnostics::fail(e),
+        }
+    }
+
     /// How the run directory may be reused.
     pub fn reuse(&self) -> Reuse {
         match (self.resume, self.force) {
