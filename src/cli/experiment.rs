@@ -21,6 +21,7 @@ use fzb::sim::{Subset, baseline};
 
 use super::diagnostics::{Color, DiagnosticOutput, Format, fail};
 use super::files::{Disk, load_envs, load_plan};
+use super::report::ReportFormat;
 use super::run_dir::{RunKind, RunSummary, read_run_file};
 use super::{Cli, Command};
 
@@ -86,12 +87,6 @@ pub struct RunArgs {
     /// Threads per run (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub enum ReportFormat {
-    Md,
-    Json,
 }
 
 #[derive(clap::Args)]

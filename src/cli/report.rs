@@ -11,7 +11,7 @@ use fzb::rl::{Method, Point};
 use super::diagnostics::fail;
 use super::run_dir::{RunSummary, read_run_file};
 
-/// `fzb report`'s output.
+/// The output of `fzb report` and `fzb experiment report`.
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ReportFormat {
     /// Markdown tables.
