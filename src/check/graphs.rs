@@ -25,7 +25,7 @@ impl Checker<'_> {
 
     // ------------------------------------------------------------------ graphs
 
-    /// Reports every cycle through `children` once (at the edge that closes it).
+    /// Reports the cycles through `children` (each at the edge that closes it: [`cycles`]).
     pub(super) fn behavior_cycles(&mut self) {
         let edges: Vec<Vec<usize>> = self
             .model
@@ -112,8 +112,9 @@ impl Cycle {
 }
 
 /// Every back edge of an iterative depth-first search of the graph `edges` (node → the nodes
-/// its edges lead to), starting at each unvisited node in order: every cycle is found once, at
-/// the edge that closes it, in the order the search meets them.
+/// its edges lead to), starting at each unvisited node in order, as the search meets them. Each
+/// closes a cycle, and a graph has one exactly when it has a cycle (so a cyclic graph is always
+/// reported, though not every one of its cycles need be).
 fn cycles(edges: &[Vec<usize>]) -> Vec<Cycle> {
     const NEW: u8 = 0;
     const ON_STACK: u8 = 1;
