@@ -89,6 +89,7 @@ pub mod engine;
 pub mod experiment;
 pub mod fmt;
 pub mod ge;
+pub mod graph;
 pub mod interop;
 pub mod limits;
 pub mod lint;

@@ -143,55 +143,34 @@ impl Grammar {
 /// a codon, so the codon budget ends any derivation.)
 fn mark_unit_cycles(rules: &mut [CRule]) {
     let n = rules.len();
-    // Single-alternative rules and the rules their alternative uses.
+    // Single-alternative rules and the single-alternative rules their alternative uses.
     let edges: Vec<Vec<usize>> = rules
         .iter()
         .map(|r| {
             if r.total != 1 {
                 return Vec::new();
             }
-            r.choices[0].iter().filter_map(|s| if let CSymbol::NT(j) = s { Some(*j) } else { None }).collect()
+            r.choices[0]
+                .iter()
+                .filter_map(|s| if let CSymbol::NT(j) = s { Some(*j) } else { None })
+                .filter(|&j| rules[j].total == 1)
+                .collect()
         })
         .collect();
-    // Iterative DFS: 0 = new, 1 = on the stack, 2 = done. A rule reaching a cycle is marked too.
-    let mut state = vec![0u8; n];
+    // On a cycle, or reaching one (every rule of a cycle reaches the one its search found).
     let mut bad = vec![false; n];
-    for root in 0..n {
-        if state[root] != 0 || rules[root].total != 1 {
-            continue;
+    for cycle in crate::graph::cycles(&edges) {
+        for v in cycle.path() {
+            bad[v] = true;
         }
-        let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
-        state[root] = 1;
-        while let Some(&mut (v, ref mut k)) = stack.last_mut() {
-            if let Some(&w) = edges[v].get(*k) {
-                *k += 1;
-                if rules[w].total != 1 {
-                    continue;
-                }
-                match state[w] {
-                    0 => {
-                        state[w] = 1;
-                        stack.push((w, 0));
-                    }
-                    1 => {
-                        for &(u, _) in stack.iter() {
-                            bad[u] = true;
-                        }
-                    }
-                    _ => {
-                        if bad[w] {
-                            bad[v] = true;
-                        }
-                    }
-                }
-            } else {
-                state[v] = 2;
-                stack.pop();
-                if bad[v] {
-                    if let Some(&(u, _)) = stack.last() {
-                        bad[u] = true;
-                    }
-                }
+    }
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for v in 0..n {
+            if !bad[v] && edges[v].iter().any(|&w| bad[w]) {
+                bad[v] = true;
+                changed = true;
             }
         }
     }
